@@ -18,6 +18,7 @@ pub mod rigid_body;
 pub mod scene;
 pub mod simulation;
 pub mod solver;
+pub mod sync_grid;
 pub mod worker_pool;
 
 pub use error::{SceneError, SimulationError};

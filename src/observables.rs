@@ -37,7 +37,8 @@ pub struct Observables {
     /// wall's boundary particles (rectangle rule; negative gauge pressure is not counted).
     pub wall_left_force: f64,
     pub wall_right_force: f64,
-    /// Water level at the left wall, m.
+    /// Water level at the left wall, m: the top of the water sheet connected to the floor within 2 dx of
+    /// the wall (see [`connected_water_level`]).
     pub runup_left: f64,
     pub runup_right: f64,
     /// ½ Σ m |u|² of the fluid, J/m.
@@ -80,19 +81,21 @@ impl Simulation {
             })
         };
         let band = 2.0 * dx;
-        let mut runup_left: f64 = 0.0;
-        let mut runup_right: f64 = 0.0;
+        let mut left_band = Vec::new();
+        let mut right_band = Vec::new();
         let mut max_speed: f64 = 0.0;
         for i in 0..nf {
             let x = p.position[i];
             if x.x < band {
-                runup_left = runup_left.max(x.y + 0.5 * dx);
+                left_band.push(x.y);
             }
             if x.x > width - band {
-                runup_right = runup_right.max(x.y + 0.5 * dx);
+                right_band.push(x.y);
             }
             max_speed = max_speed.max(p.velocity[i].norm());
         }
+        let runup_left = connected_water_level(&mut left_band, dx);
+        let runup_right = connected_water_level(&mut right_band, dx);
         let kinetic_energy = ordered_sum(nf, |i| 0.5 * mass * p.velocity[i].norm_squared());
         let floor_force = scene.probes.floor_force.then(|| {
             // Pressure carried from the first row (dx/2 below the floor line) up to the floor by ρ₀g.
@@ -155,5 +158,44 @@ impl Simulation {
             dt: st.last_dt,
             ppe_iterations: st.last_ppe_iterations,
         }
+    }
+}
+
+/// The level of the water on a wall, as a wave gauge on it would read: the particle heights `ys` of the
+/// band along the wall, sorted, climbed from the floor (the lowest within 2 dx of it) while successive
+/// heights are at most 2 dx apart; the top of that climb + dx/2. Spray thrown up the wall, detached from
+/// the sheet below, does not count: the highest particle would make the maxima a matter of single drops.
+/// 0 for a dry wall.
+pub fn connected_water_level(ys: &mut [f64], dx: f64) -> f64 {
+    ys.sort_by(f64::total_cmp);
+    let Some(&lowest) = ys.first() else {
+        return 0.0;
+    };
+    if lowest > 2.0 * dx {
+        return 0.0;
+    }
+    let mut top = lowest;
+    for &y in ys.iter().skip(1) {
+        if y - top > 2.0 * dx {
+            break;
+        }
+        top = y;
+    }
+    top + 0.5 * dx
+}
+
+#[cfg(test)]
+mod tests {
+    use super::connected_water_level;
+
+    #[test]
+    fn the_level_stops_at_the_first_gap_and_ignores_spray() {
+        let dx = 0.01;
+        let mut sheet: Vec<f64> = (0..30).map(|k| (k as f64 + 0.5) * dx).collect();
+        sheet.push(0.5); // a drop high up the wall
+        assert!((connected_water_level(&mut sheet, dx) - 0.30).abs() < 1e-12);
+        let mut dry = vec![0.2, 0.21];
+        assert_eq!(connected_water_level(&mut dry, dx), 0.0);
+        assert_eq!(connected_water_level(&mut [], dx), 0.0);
     }
 }

@@ -13,6 +13,7 @@ use crate::solver::preconditioner::Preconditioner;
 use crate::solver::pressure_gradient::pressure_gradient;
 use crate::solver::pressure_poisson::{assemble, PoissonInputs, NOT_AN_UNKNOWN};
 use crate::solver::shifting::{shift_displacements, ShiftParameters};
+use crate::sync_grid::SyncGrid;
 use crate::worker_pool::WorkerPool;
 use nalgebra::{Matrix2, Vector2};
 use rayon::prelude::*;
@@ -324,6 +325,12 @@ impl Simulation {
 
     /// Advances to exactly `t_target` in as many sub-steps as the stability limits need. On error the state
     /// is what it was before the call.
+    ///
+    /// Sub-steps never cross a multiple of `numerics.sync_interval` T: the solver lands on every kT, and
+    /// within each stretch takes n equal steps, n = ⌈remaining / Δt_stable⌉. The sequence of sub-steps so
+    /// depends on the state alone, not on where the caller asks to stop, as long as those targets are
+    /// multiples of T: advancing to 5 ms in one call or in five calls of 1 ms gives bit-identical states.
+    /// A target within rounding (1e-9 relative) of a multiple of T is taken as that multiple.
     pub fn advance_to(&mut self, t_target: f64) -> Result<AdvanceReport, SimulationError> {
         if !t_target.is_finite() || t_target < self.state.time {
             return Err(SimulationError::InvalidInput(format!(
@@ -331,23 +338,21 @@ impl Simulation {
                 self.state.time
             )));
         }
+        let sync = SyncGrid::new(self.scene.numerics.sync_interval);
+        let t_target = sync.snap(t_target);
         let backup = self.state.clone();
         let mut report = AdvanceReport::default();
         let eps = 1e-12 * t_target.abs().max(1.0);
         while self.state.time < t_target - eps {
-            let remaining = t_target - self.state.time;
+            let stretch_end = sync.next_after(self.state.time).min(t_target);
+            let remaining = stretch_end - self.state.time;
             let stable = self.stable_dt();
             // A relative margin, so that a remainder that differs from the stable step by rounding alone
-            // is taken in one step rather than two halves.
-            let last = stable * (1.0 + 1e-9) >= remaining;
-            let dt = if last {
-                remaining
-            } else if stable > 0.5 * remaining {
-                // Two equal sub-steps instead of a full one and a sliver.
-                0.5 * remaining
-            } else {
-                stable
-            };
+            // is taken in one step rather than two.
+            let count = (remaining / (stable * (1.0 + 1e-9))).ceil().max(1.0);
+            let lands = count == 1.0;
+            let dt = if lands { remaining } else { remaining / count };
+            let last = lands && stretch_end == t_target;
             self.estimate_added_mass_now = self.added_mass_estimation && last;
             let result = self.step(dt);
             self.estimate_added_mass_now = false;
@@ -355,8 +360,8 @@ impl Simulation {
                 self.state = backup;
                 return Err(e);
             }
-            if last {
-                self.state.time = t_target;
+            if lands {
+                self.state.time = stretch_end;
             }
             report.substeps += 1;
             report.ppe_iterations += self.state.last_ppe_iterations;
@@ -765,12 +770,15 @@ impl Simulation {
         if let Some(b) = st.body.as_mut() {
             match b.motion {
                 BodyMotion::Free => {
+                    // Constant acceleration over the step, x += v Δt + ½ a Δt² (the path an FMU master's
+                    // kinematics follow too): exact in free fall, where the symplectic x += v_new Δt
+                    // gains ½ g Δt per unit time (1.6 mm over the reference's 0.32 s fall at Δt = 1 ms).
                     b.acceleration = linear_acceleration;
+                    b.center += b.velocity * dt + linear_acceleration * (0.5 * dt * dt);
                     b.velocity += linear_acceleration * dt;
-                    b.center += b.velocity * dt;
                     b.angular_acceleration = torque / b.inertia;
+                    b.angle += b.angular_velocity * dt + 0.5 * b.angular_acceleration * dt * dt;
                     b.angular_velocity += b.angular_acceleration * dt;
-                    b.angle += b.angular_velocity * dt;
                 }
                 BodyMotion::Prescribed => {
                     if let Some(k) = b.kinematics {
@@ -808,7 +816,7 @@ impl Simulation {
                     h,
                     dt,
                     volume,
-                    max_shift: numerics.shifting_max * self.dx,
+                    max_fraction_of_travel: numerics.shifting_max,
                     w_dx,
                 },
                 &kernels.smoothing,

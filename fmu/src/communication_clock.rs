@@ -65,6 +65,15 @@ impl CommunicationClock {
                 self.time
             )));
         }
+        if let Some(stop) = self.stop_time {
+            let end = t + h;
+            if end > stop + COMMUNICATION_POINT_TOLERANCE * stop.abs().max(1.0) {
+                return Err(FmuError::new(format!(
+                    "the step from t = {t} s by h = {h} s ends at {end} s, after stopTime = {stop} s set \
+                     in fmi2SetupExperiment (stopTimeDefined)"
+                )));
+            }
+        }
         Ok(())
     }
 
@@ -102,6 +111,18 @@ mod tests {
             assert!(clock.check_step(0.0, h).is_err(), "{h}");
         }
         assert!(clock.check_step(f64::NAN, 0.001).is_err());
+    }
+
+    #[test]
+    fn a_step_past_the_stop_time_is_refused() {
+        let mut clock = CommunicationClock::starting_at(0.0, Some(0.002));
+        clock.check_step(0.0, 0.001).unwrap();
+        clock.complete(0.0, 0.001);
+        clock.check_step(0.001, 0.001).unwrap();
+        assert!(clock.check_step(0.001, 0.0011).is_err());
+        assert!(CommunicationClock::starting_at(0.0, None)
+            .check_step(0.0, 10.0)
+            .is_ok());
     }
 
     #[test]

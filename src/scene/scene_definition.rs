@@ -100,6 +100,10 @@ pub struct Numerics {
     pub cfl: f64,
     /// Upper bound on Δt in s (default 2e-3).
     pub dt_max: f64,
+    /// Sub-steps never cross a multiple of this interval, s; callers that stop on its multiples (output
+    /// times, an FMU's communication points) get results independent of where they stop. 0: no grid
+    /// (default 1e-3).
+    pub sync_interval: f64,
     /// Relative residual at which the pressure solve stops (default 1e-6).
     pub ppe_tolerance: f64,
     /// Preconditioner of the pressure solve: `ilu0` or `jacobi` (default `ilu0`).
@@ -113,7 +117,8 @@ pub struct Numerics {
     pub shifting: bool,
     /// A in D = A h |u| Δt of the shifting (default 2).
     pub shifting_coefficient: f64,
-    /// Largest shift per step, in units of dx (default 0.1).
+    /// Largest shift in a step as a fraction of the distance |u| Δt the particle moves in it, so the
+    /// cap does not depend on Δt (default 0.5).
     pub shifting_max: f64,
     /// Remove the bias of the Laplacian for linear pressure where the support is cut (below the free
     /// surface), with the last step's pressure gradient (default true).
@@ -136,13 +141,14 @@ impl Default for Numerics {
             pressure_gradient: PressureGradient::Corrected,
             cfl: 0.2,
             dt_max: 2e-3,
+            sync_interval: 1e-3,
             ppe_tolerance: 1e-6,
             preconditioner: PreconditionerChoice::Ilu0,
             ppe_max_iterations: 2000,
             density_invariance: 0.0,
             shifting: true,
             shifting_coefficient: 2.0,
-            shifting_max: 0.1,
+            shifting_max: 0.5,
             laplacian_correction: true,
             surface_pressure_offset: true,
             free_surface_threshold: 1.5,

@@ -103,6 +103,7 @@ impl Scene {
             format!("must be in (0, 1], got {}", n.cfl),
         )?;
         positive(n.dt_max, "numerics.dt_max")?;
+        non_negative(n.sync_interval, "numerics.sync_interval")?;
         require(
             n.ppe_tolerance.is_finite() && n.ppe_tolerance > 0.0 && n.ppe_tolerance < 1.0,
             "numerics.ppe_tolerance",

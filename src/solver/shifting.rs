@@ -12,15 +12,18 @@ pub struct ShiftParameters {
     pub h: f64,
     pub dt: f64,
     pub volume: f64,
-    /// Largest |δr| in m.
-    pub max_shift: f64,
+    /// Largest |δr| as a fraction of the distance |uᵢ| Δt the particle moves in the step. A cap in
+    /// metres per step would make the shift per unit time grow as Δt shrinks, and with it the results
+    /// depend on Δt (and on an FMU's communication step); relative to |uᵢ| Δt it does not.
+    pub max_fraction_of_travel: f64,
     /// W(dx), the reference of the anti-clustering term.
     pub w_dx: f64,
 }
 
 /// δrᵢ = −D ∇Cᵢ with ∇Cᵢ = Σⱼ Vⱼ [1 + 0.2 (Wᵢⱼ/W(dx))⁴] ∇Wᵢⱼ (Lind et al. 2012, eqs. 8–10), capped in length.
 /// Near the free surface (`near_surface`) only the part tangential to the surface is kept, with the normal
-/// n = −∇C/|∇C| of the plain concentration, so the surface does not diffuse outward.
+/// n = −∇C/|∇C| of the plain concentration, so the surface does not diffuse outward. The cap
+/// |δrᵢ| ≤ β |uᵢ| Δt keeps the shift per unit time independent of Δt, as the uncapped D ∝ Δt does.
 ///
 /// Positions are those at the start of the step: the pairs' separations are re-evaluated at `positions`.
 pub fn shift_displacements(
@@ -62,8 +65,9 @@ pub fn shift_displacements(
                 }
             }
             let length = shift.norm();
-            if length > params.max_shift {
-                shift *= params.max_shift / length;
+            let cap = params.max_fraction_of_travel * speed * params.dt;
+            if length > cap {
+                shift *= cap / length;
             }
             shift
         })

@@ -132,4 +132,7 @@ class Entry:
         self.y0 = 0.3 + radius + gap
 
     def inputs(self, t):
+        # The time as a whole number of microseconds, so that 7 × 5 ms and 35 × 1 ms give the same input
+        # bits (a master's summed time differs in the last bit, and the flow would follow that difference).
+        t = round(t * 1e6) / 1e6
         return {"body.x": self.x, "body.y": self.y0 - self.speed * t, "body.vx": 0.0, "body.vy": -self.speed}

@@ -127,8 +127,6 @@ except FMUError as e:
 """
 
 
-@pytest.mark.xfail(strict=True, reason="the FMU accepts a step past the stopTime given to fmi2SetupExperiment and "
-                                       "starts computing it (1e6 s here); it should refuse it with fmi2Error")
 def test_a_huge_communication_step_past_the_stop_time_is_refused_with_a_message(fmu_path):
     script = HUGE_STEP.format(examples=str(ROOT / "examples" / "python"), fmu=str(fmu_path), dx=COARSE_DX)
     try:

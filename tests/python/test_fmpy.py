@@ -138,42 +138,40 @@ def test_two_instances_side_by_side_give_identical_outputs(make_slave):
 
 
 def test_force_history_does_not_depend_on_the_communication_step(make_slave):
-    """h = 1 ms and h = 5 ms, internal steps capped at 1 ms: where both took the same 1 ms sub-steps, the
-    outputs agree to rounding; later, when the solver's acceleration limit splits the 1 ms steps
-    differently, they agree to the solver's own sensitivity to its step sequence."""
-    t_end, params = 0.04, {"numerics.dt_max": 0.001}
-    fine = run_entry(make_slave("1 ms"), 0.001, t_end, params)
-    coarse = run_entry(make_slave("5 ms"), 0.005, t_end, params)
+    """h = 1 ms and h = 5 ms on a constant-speed entry: the solver's sub-steps land on every multiple of
+    numerics.sync_interval (1 ms by default) whatever the master's step, so the internal steps coincide.
+    The outputs agree to rounding: the prescribed path x + v s is evaluated from the last step's start,
+    1 ms or 5 ms back, which can differ in the last bit (measured: bit-identical to 35 ms, then 1e-14
+    relative)."""
+    t_end = 0.04
+    fine = run_entry(make_slave("1 ms"), 0.001, t_end, {})
+    coarse = run_entry(make_slave("5 ms"), 0.005, t_end, {})
     k = REAL_OUTPUTS.index("force.y")
     common = sorted(set(fine) & set(coarse))
     assert len(common) == 8
-    same_steps = []
     for t in common:
-        fine_so_far = all(n == 1 for (tt, (_, n)) in fine.items() if tt <= t)
-        coarse_so_far = all(n == 5 for (tt, (_, n)) in coarse.items() if tt <= t)
-        if not (fine_so_far and coarse_so_far):
-            break
-        same_steps.append(t)
-    assert same_steps, "the first 5 ms run in 1 ms sub-steps either way"
-    for t in same_steps:
         a, b = fine[t][0], coarse[t][0]
         for name, x, y in zip(REAL_OUTPUTS, a, b):
             if name.startswith("force_mean"):
                 continue  # a mean over the communication step: 1 ms against 5 ms by definition
-            # added_mass is estimated at each communication step's end by a pressure solve warm-started
-            # from the previous estimate: equal to the solver's tolerance, not to the bit.
-            tolerance = 1e-5 if name == "added_mass" else 1e-9
-            assert abs(x - y) <= tolerance * max(abs(x), 1.0), (t, name, x, y)
-    f_fine = np.array([fine[t][0][k] for t in common])
-    f_coarse = np.array([coarse[t][0][k] for t in common])
-    peak = np.abs(f_fine).max()
-    assert peak > 10.0
-    diff = np.abs(f_fine - f_coarse).max()
-    print(f"force.y, h = 1 ms vs 5 ms: identical steps up to t = {same_steps[-1]} s; "
-          f"afterwards largest difference {diff:.1f} N/m of a {peak:.1f} N/m peak")
-    # Measured 50 N/m of 292 N/m at dx = 0.018 m: the solver's force depends on its sub-step sequence
-    # during the impact (a property of the core, not of the FMU layer).
-    assert diff <= 0.3 * peak, (f_fine, f_coarse)
+            if name == "added_mass":
+                # Estimated at each communication step's end by a pressure solve warm-started from the
+                # previous estimate (1 ms or 5 ms earlier): equal to the solver's tolerance, not to the bit.
+                assert abs(x - y) <= 1e-5 * max(abs(x), 1.0), (t, name, x, y)
+                continue
+            assert abs(x - y) <= 1e-10 * max(abs(x), 1.0), (t, name, x, y)
+    # The substeps of five 1 ms steps add up to those of one 5 ms step.
+    for t in common:
+        window = [tt for tt in fine if 0 <= round((t - tt) * 1000) < 5]
+        assert len(window) == 5
+        assert coarse[t][1] == sum(fine[tt][1] for tt in window), t
+    peak = max(abs(fine[t][0][k]) for t in common)
+    assert peak > 10.0, "the entry must load the cylinder for the comparison to mean something"
+    exact = [i for i, name in enumerate(REAL_OUTPUTS) if not (name.startswith("force_mean") or name == "added_mass")]
+    identical = sum(all(fine[t][0][i] == coarse[t][0][i] for i in exact) for t in common)
+    worst = max(abs(fine[t][0][k] - coarse[t][0][k]) for t in common)
+    print(f"force.y, h = 1 ms vs 5 ms: {identical} of {len(common)} common points bit-identical, largest "
+          f"difference {worst:.3g} N/m of a {peak:.1f} N/m peak")
 
 
 def test_buoyancy_of_a_cylinder_held_fifteen_centimetres_deep(make_slave):
