@@ -151,6 +151,11 @@ def main():
         t_end = s["t"][-1]
         window = [k for k, t in enumerate(s["t"]) if t >= t_end - 1.0]
         mean_right = sum(s["wall_right_force"][k] for k in window) / len(window)
+        # The README shows these side by side, one column per density.
+        for plot in ["penetration", "runup", "wall_loads"]:
+            source = os.path.join(run["folder"], f"{plot}.png")
+            if os.path.exists(source):
+                shutil.copy(source, os.path.join(IMAGES, f"drop_rho{rho}_{plot}.png"))
         rows.append(f"{rho} | {cost(run)} | {t_end:.2f} | {mean_right:.1f} | {exact} | {(mean_right - exact) / exact:+.2%}")
     if rows:
         out += ["## Wall load after the waves (mean right-wall load over the last second of a 3 s run)", "",

@@ -38,7 +38,7 @@ pub struct Observables {
     pub wall_left_force: f64,
     pub wall_right_force: f64,
     /// Water level at the left wall, m: the top of the water sheet connected to the floor within 2 dx of
-    /// the wall (see [`connected_water_level`]).
+    /// the wall (see [`connected_extent`]).
     pub runup_left: f64,
     pub runup_right: f64,
     /// ½ Σ m |u|² of the fluid, J/m.
@@ -94,8 +94,8 @@ impl Simulation {
             }
             max_speed = max_speed.max(p.velocity[i].norm());
         }
-        let runup_left = connected_water_level(&mut left_band, dx);
-        let runup_right = connected_water_level(&mut right_band, dx);
+        let runup_left = connected_extent(&mut left_band, dx);
+        let runup_right = connected_extent(&mut right_band, dx);
         let kinetic_energy = ordered_sum(nf, |i| 0.5 * mass * p.velocity[i].norm_squared());
         let floor_force = scene.probes.floor_force.then(|| {
             // Pressure carried from the first row (dx/2 below the floor line) up to the floor by ρ₀g.
@@ -115,6 +115,8 @@ impl Simulation {
                 }
             })
         });
+        // The farthest particle on the floor. (The connected extent used for the run-up was tried here and
+        // moved the front by < 1 % while the toe is whole, then lost it when the thin film tears.)
         let surge_front = scene.probes.surge_front.then(|| {
             (0..nf)
                 .filter(|&i| p.position[i].y < 2.0 * dx)
@@ -161,12 +163,12 @@ impl Simulation {
     }
 }
 
-/// The level of the water on a wall, as a wave gauge on it would read: the particle heights `ys` of the
-/// band along the wall, sorted, climbed from the floor (the lowest within 2 dx of it) while successive
-/// heights are at most 2 dx apart; the top of that climb + dx/2. Spray thrown up the wall, detached from
-/// the sheet below, does not count: the highest particle would make the maxima a matter of single drops.
-/// 0 for a dry wall.
-pub fn connected_water_level(ys: &mut [f64], dx: f64) -> f64 {
+/// How far the water reaches from a wall along a band of particles, as a gauge would read it: the
+/// coordinates `ys` of the band's particles (heights along a side wall for the run-up), sorted, climbed from the wall (the first within 2 dx of
+/// it) while successive values are at most 2 dx apart; the end of that climb + dx/2. Spray detached from
+/// the sheet does not count: the farthest particle would make the maxima a matter of single drops.
+/// 0 where the band is dry at the wall.
+pub fn connected_extent(ys: &mut [f64], dx: f64) -> f64 {
     ys.sort_by(f64::total_cmp);
     let Some(&lowest) = ys.first() else {
         return 0.0;
@@ -186,16 +188,16 @@ pub fn connected_water_level(ys: &mut [f64], dx: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::connected_water_level;
+    use super::connected_extent;
 
     #[test]
     fn the_level_stops_at_the_first_gap_and_ignores_spray() {
         let dx = 0.01;
         let mut sheet: Vec<f64> = (0..30).map(|k| (k as f64 + 0.5) * dx).collect();
         sheet.push(0.5); // a drop high up the wall
-        assert!((connected_water_level(&mut sheet, dx) - 0.30).abs() < 1e-12);
+        assert!((connected_extent(&mut sheet, dx) - 0.30).abs() < 1e-12);
         let mut dry = vec![0.2, 0.21];
-        assert_eq!(connected_water_level(&mut dry, dx), 0.0);
-        assert_eq!(connected_water_level(&mut [], dx), 0.0);
+        assert_eq!(connected_extent(&mut dry, dx), 0.0);
+        assert_eq!(connected_extent(&mut [], dx), 0.0);
     }
 }

@@ -544,11 +544,13 @@ impl Simulation {
         }
         let body = st.body.clone();
         let motion = body.as_ref().map(|b| b.motion);
-        // Known part of the body's acceleration: prescribed, zero when fixed, the rotation part when free.
+        // The body's acceleration in the first solve: prescribed, zero when fixed, and for a free body the
+        // last step's, which the correction below changes by a little (so the warm start is close).
         let known_linear = match (&body, motion) {
             (Some(b), Some(BodyMotion::Prescribed)) => {
                 b.kinematics.map_or(Vector2::zeros(), |k| k.acceleration)
             }
+            (Some(b), Some(BodyMotion::Free)) => b.acceleration,
             _ => Vector2::zeros(),
         };
         let offsets_now: Vec<Vector2<f64>> = (body_start..n)
@@ -641,9 +643,14 @@ impl Simulation {
             let b = body
                 .as_ref()
                 .expect("free or prescribed motion implies a body");
-            // The pressure is affine in the body's acceleration a: p = p₀ + aₓ pₓ + a_y p_y. Solve for the
-            // responses pₓ, p_y (warm-started) and close Newton's law (m + M) a = F₀ + m g implicitly, with
-            // M the added-mass matrix: stable at any mass ratio (no explicit-coupling instability).
+            // The pressure is affine in the body's acceleration a: p(a) = p(a₀) + (a − a₀)·(pₓ, p_y), with a₀
+            // the acceleration of the first solve. Solve for the responses pₓ, p_y (warm-started) and close
+            // Newton's law (m + M) a = F(a₀) + M a₀ + m g implicitly, with M the added-mass matrix: stable at
+            // any mass ratio (no explicit-coupling instability). A free body re-solves the responses every
+            // `numerics.added_mass_refresh` steps and reuses them in between: they follow the wetted
+            // geometry, which a step changes by a fraction of dx, and enter only multiplied by a − a₀.
+            let refresh_every = numerics.added_mass_refresh.max(1) as u64;
+            let refresh = !free || st.steps % refresh_every == 0;
             let mut responses = [Vec::new(), Vec::new()];
             let mut response_forces = [Vector2::zeros(); 2];
             for (axis, response) in responses.iter_mut().enumerate() {
@@ -671,7 +678,9 @@ impl Simulation {
                     .iter()
                     .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
                     .collect();
-                iterations += solve(&rhs_axis, &mut x)?;
+                if refresh {
+                    iterations += solve(&rhs_axis, &mut x)?;
+                }
                 response_forces[axis] = surface_force(&x, &gma);
                 *response = x;
             }
@@ -688,7 +697,8 @@ impl Simulation {
             // coupling blow up: use the symmetric part with its negative eigenvalues set to zero.
             let added = physical_added_mass(added);
             let system_matrix = Matrix2::identity() * b.mass + added;
-            let load = base_force + viscous_force + contact_force + g * b.mass;
+            let load =
+                base_force + added * known_linear + viscous_force + contact_force + g * b.mass;
             if free {
                 let a = system_matrix
                     .try_inverse()
@@ -697,20 +707,23 @@ impl Simulation {
                         time,
                         what: "singular body mass matrix".into(),
                     })?;
+                let change = a - known_linear;
                 for (u, value) in solution.iter_mut().enumerate() {
-                    *value += a.x * responses[0][u] + a.y * responses[1][u];
+                    *value += change.x * responses[0][u] + change.y * responses[1][u];
                 }
                 linear_acceleration = a;
             }
-            // Kept for the next warm start (and, for a prescribed body, the next estimate).
-            let mut rx = vec![0.0; n];
-            let mut ry = vec![0.0; n];
-            for (u, &p) in system.particle_of.iter().enumerate() {
-                rx[p as usize] = responses[0][u];
-                ry[p as usize] = responses[1][u];
+            if refresh {
+                // Kept for the next warm start (and, for a prescribed body, the next estimate).
+                let mut rx = vec![0.0; n];
+                let mut ry = vec![0.0; n];
+                for (u, &p) in system.particle_of.iter().enumerate() {
+                    rx[p as usize] = responses[0][u];
+                    ry[p as usize] = responses[1][u];
+                }
+                st.response_x = rx;
+                st.response_y = ry;
             }
-            st.response_x = rx;
-            st.response_y = ry;
             if let Some(body) = st.body.as_mut() {
                 body.added_mass = [
                     [added[(0, 0)], added[(0, 1)]],

@@ -113,6 +113,9 @@ pub struct Numerics {
     /// Weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence
     /// source; 0 uses the divergence alone (default 0).
     pub density_invariance: f64,
+    /// A free body solves the two pressure responses to its acceleration (its added mass) every this
+    /// many steps and reuses them in between; 1 solves them every step (default 4).
+    pub added_mass_refresh: usize,
     /// Particle shifting (Lind et al. 2012) after each step (default true).
     pub shifting: bool,
     /// A in D = A h |u| Δt of the shifting (default 2).
@@ -146,6 +149,7 @@ impl Default for Numerics {
             preconditioner: PreconditionerChoice::Ilu0,
             ppe_max_iterations: 2000,
             density_invariance: 0.0,
+            added_mass_refresh: 4,
             shifting: true,
             shifting_coefficient: 2.0,
             shifting_max: 0.5,

@@ -115,6 +115,11 @@ impl Scene {
             "must be at least 1",
         )?;
         require(
+            n.added_mass_refresh > 0,
+            "numerics.added_mass_refresh",
+            "must be at least 1 (steps between the added-mass solves)",
+        )?;
+        require(
             n.density_invariance.is_finite() && (0.0..=1.0).contains(&n.density_invariance),
             "numerics.density_invariance",
             format!("must be in [0, 1], got {}", n.density_invariance),
