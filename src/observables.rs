@@ -43,6 +43,9 @@ pub struct Observables {
     pub runup_right: f64,
     /// ½ Σ m |u|² of the fluid, J/m.
     pub kinetic_energy: f64,
+    /// Σ m g y of the fluid (y from the floor), J/m: with `kinetic_energy`, the fluid's mechanical energy,
+    /// which the scheme must not raise (a body's work and the numerics' dissipation aside).
+    pub potential_energy: f64,
     pub max_speed: f64,
     /// Vertical force of the fluid on the floor, N/m (only with `probes.floor_force`).
     pub floor_force: Option<f64>,
@@ -97,6 +100,7 @@ impl Simulation {
         let runup_left = connected_extent(&mut left_band, dx);
         let runup_right = connected_extent(&mut right_band, dx);
         let kinetic_energy = ordered_sum(nf, |i| 0.5 * mass * p.velocity[i].norm_squared());
+        let potential_energy = ordered_sum(nf, |i| mass * scene.fluid.gravity * p.position[i].y);
         let floor_force = scene.probes.floor_force.then(|| {
             // Pressure carried from the first row (dx/2 below the floor line) up to the floor by ρ₀g.
             ordered_sum(p.len() - nf, |k| {
@@ -153,6 +157,7 @@ impl Simulation {
             runup_left,
             runup_right,
             kinetic_energy,
+            potential_energy,
             max_speed,
             floor_force,
             surge_front,

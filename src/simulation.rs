@@ -443,6 +443,9 @@ impl Simulation {
         let viscous_on = nu > 0.0;
         let repulsion_k = self.scene.free_surface.repulsion_stiffness;
         let repulsion_r0 = self.scene.free_surface.repulsion_range * self.dx;
+        let zeta = self.scene.free_surface.repulsion_damping;
+        let damping_fluid = zeta * (2.0 * repulsion_k).sqrt();
+        let damping_boundary = zeta * 2.0 * repulsion_k.sqrt();
         // Per fluid particle: its acceleration, and the parts of it that body particles cause (viscous,
         // contact), whose reactions load the body.
         let parts: Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)> = (0..nf)
@@ -471,7 +474,17 @@ impl Simulation {
                         if repulsion_k > 0.0 && surface_pair {
                             let r = nb.r_ij.norm();
                             if r < repulsion_r0 && r > 0.0 {
-                                let push = nb.r_ij * (repulsion_k * (repulsion_r0 - r) / r);
+                                // Spring K(r₀ − r) and a dashpot −c (uᵢ − uⱼ)·e on the pair's normal
+                                // relative velocity, c = ζ √(2K) against a fluid particle (both move:
+                                // the relative oscillator has ω² = 2K) and ζ 2√K against a boundary one.
+                                let e = nb.r_ij / r;
+                                let c = if j < nf {
+                                    damping_fluid
+                                } else {
+                                    damping_boundary
+                                };
+                                let closing = (velocity[i] - velocity[j]).dot(&e);
+                                let push = e * (repulsion_k * (repulsion_r0 - r) - c * closing);
                                 a += push;
                                 if j >= body_start {
                                     contact_body += push;

@@ -280,10 +280,16 @@ fn draw_plots(
     )?;
     line_plot(
         &out.join("kinetic_energy.png"),
-        "Kinetic energy of the fluid",
+        "Energy of the fluid",
         "t [s]",
         "E [J/m]",
-        &[Series::line("kinetic energy", pairs("kinetic_energy", 0.0))],
+        &[
+            Series::line("kinetic energy", pairs("kinetic_energy", 0.0)),
+            Series::line(
+                "mechanical energy - its start value",
+                mechanical_energy_change(series),
+            ),
+        ],
     )?;
     if series.column("surge_front").is_some() {
         line_plot(
@@ -393,4 +399,20 @@ fn add_reference_metrics(sim: &Simulation, series: &TimeSeries, summary: &mut Su
             }
         }
     }
+}
+
+/// (kinetic + potential energy of the fluid) minus its first value, per output row.
+fn mechanical_energy_change(series: &TimeSeries) -> Vec<(f64, f64)> {
+    let (Some(t), Some(k), Some(p)) = (
+        series.column("t"),
+        series.column("kinetic_energy"),
+        series.column("potential_energy"),
+    ) else {
+        return Vec::new();
+    };
+    let start = k.first().copied().unwrap_or(0.0) + p.first().copied().unwrap_or(0.0);
+    t.iter()
+        .zip(k.iter().zip(&p))
+        .map(|(&t, (&k, &p))| (t, k + p - start))
+        .collect()
 }

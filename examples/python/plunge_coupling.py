@@ -508,7 +508,7 @@ def pyplot():
 
 
 def monolithic_run(density: float, dx: float, t_end: float, out: Path, plunge: Path | None = None,
-                   threads: int = 0) -> dict:
+                   threads: int = 0, extra_sets=()) -> dict:
     """The solver's own free-fall (`plunge run scenes/seed_rhoNNN.toml`, body motion `free`, implicit added
     mass inside the solver) of the reference scene with the given body density; returns timeseries.csv."""
     import subprocess
@@ -520,6 +520,8 @@ def monolithic_run(density: float, dx: float, t_end: float, out: Path, plunge: P
                "--set", f"body.density={density!r}", "--set", f"numerics.dx={dx!r}",
                "--set", f"run.t_end={t_end!r}", "--set", "run.output_interval=0.001",
                "--set", "run.picture_times=[]", "--set", f"numerics.threads={threads}"]
+    for extra in extra_sets:
+        command += ["--set", extra]
     subprocess.run(command, check=True, capture_output=True, text=True)
     return read_csv(csv_path)
 

@@ -118,7 +118,8 @@ pub struct Numerics {
     pub added_mass_refresh: usize,
     /// Particle shifting (Lind et al. 2012) after each step (default true).
     pub shifting: bool,
-    /// A in D = A h |u| Δt of the shifting (default 2).
+    /// A in D = A h |u| Δt of the shifting (default 4: with 2, sloshing water gained 83 J in 3 s on a tank
+    /// whose waves hold 15 J; with 4, 17 J; see docs/validation.md).
     pub shifting_coefficient: f64,
     /// Largest shift in a step as a fraction of the distance |u| Δt the particle moves in it, so the
     /// cap does not depend on Δt (default 0.5).
@@ -151,7 +152,7 @@ impl Default for Numerics {
             density_invariance: 0.0,
             added_mass_refresh: 4,
             shifting: true,
-            shifting_coefficient: 2.0,
+            shifting_coefficient: 4.0,
             shifting_max: 0.5,
             laplacian_correction: true,
             surface_pressure_offset: true,
@@ -170,6 +171,11 @@ pub struct FreeSurface {
     pub repulsion_stiffness: f64,
     /// r₀ in units of dx (default 0.8).
     pub repulsion_range: f64,
+    /// Damping ratio ζ of the repulsion: a dashpot on the pair's normal relative velocity, ζ = 1 critical
+    /// (default 1; 0 = the bare spring). The spring acts only on pairs with a free-surface particle, so a
+    /// pair closer than r₀ releases ½K(r₀ − r)² when one of them becomes a surface particle: undamped, that
+    /// pumps energy into sloshing water (measured: +50 J in 1.1 s on a 395 J tank).
+    pub repulsion_damping: f64,
 }
 
 impl Default for FreeSurface {
@@ -177,6 +183,7 @@ impl Default for FreeSurface {
         Self {
             repulsion_stiffness: 2.0e5,
             repulsion_range: 0.8,
+            repulsion_damping: 1.0,
         }
     }
 }

@@ -141,6 +141,7 @@ impl Scene {
 
         let s = &self.free_surface;
         non_negative(s.repulsion_stiffness, "free_surface.repulsion_stiffness")?;
+        non_negative(s.repulsion_damping, "free_surface.repulsion_damping")?;
         require(
             s.repulsion_range.is_finite() && (0.0..=1.5).contains(&s.repulsion_range),
             "free_surface.repulsion_range",
