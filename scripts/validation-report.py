@@ -71,6 +71,23 @@ def main():
                 f"{m.get('right_wall_force_error', float('nan')):+.2e} | "
                 f"{max(still['series']['max_speed']) / math.sqrt(G * DEPTH):.2e}", ""]
 
+    slosh = load("sloshing_dx10")
+    if slosh and "potential_energy" in slosh["series"]:
+        s = slosh["series"]
+        energy = [k + p for k, p in zip(s["kinetic_energy"], s["potential_energy"])]
+        cells = []
+        for when in (1.0, 2.0, 3.0):
+            k = min(range(len(s["t"])), key=lambda i: abs(s["t"][i] - when))
+            if abs(s["t"][k] - when) < 0.02:
+                cells.append(f"{energy[k] - energy[0]:+.1f}")
+            else:
+                cells.append("—")
+        out += ["## Sloshing tank (scenes/sloshing.toml): energy the numerics create", "",
+                "No body, no work done on the fluid: its mechanical energy (kinetic + potential) can only fall. "
+                "The 0.3 m × 0.1 m block holds about 15 J/m of potential energy above the level it settles to.", "",
+                COST_HEADER + " | peak kinetic energy [J/m] | energy change at 1 s / 2 s / 3 s [J/m]",
+                "--- | " * 8 + "---", f"{cost(slosh)} | {max(s['kinetic_energy']):.1f} | {' / '.join(cells)}", ""]
+
     rows = []
     for dx in ["10", "5", "2.5"]:
         run = load(f"buoyancy_dx{dx}")
@@ -91,6 +108,17 @@ def main():
     if rows:
         out += ["## Greenhow & Lin (1983) entry, density 500, 2.955 m/s", "",
                 COST_HEADER + " | penetration RMS error [mm], points up to 0.12 s", "--- | " * 8 + "---", *rows, ""]
+        run = load("greenhow_lin_dx5")
+        pictures = []
+        for when in ("0.030", "0.120"):
+            source = os.path.join(run["folder"], f"picture_t{when}.png") if run else ""
+            if source and os.path.exists(source):
+                os.makedirs(IMAGES, exist_ok=True)
+                shutil.copy(source, os.path.join(IMAGES, f"greenhow_lin_dx5_t{when}.png"))
+                pictures.append(f"![t = {when} s](images/greenhow_lin_dx5_t{when}.png)")
+        if pictures:
+            out += ["The flow at t = 0.03 s and 0.12 s after contact (dx = 5 mm, coloured by pressure):", "",
+                    " ".join(pictures), ""]
 
     rows = []
     for dx in ["5", "2.5"]:

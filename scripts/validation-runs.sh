@@ -23,6 +23,7 @@ run() { # name scene overrides...
 }
 
 run still_tank_dx10 scenes/still_tank.toml --set numerics.dx=0.01
+run sloshing_dx10 scenes/sloshing.toml --set numerics.dx=0.01
 run dam_break_dx5 scenes/dam_break.toml --set numerics.dx=0.005
 run dam_break_dx2.5 scenes/dam_break.toml --set numerics.dx=0.0025
 for dx in 10 5 2.5; do

@@ -37,7 +37,10 @@ pub fn documentation_html() -> String {
          is logged as a warning; a NaN or a cylinder outside the basin or through the floor is refused with \
          fmi2Error, and the instance can be restored with fmi2SetFMUstate.</li>\n\
          <li>The FMU sub-steps internally with its own adaptive time step and lands exactly on t + h; \
-         any communication step size is accepted.</li>\n\
+         any communication step size is accepted. Sub-steps also land on every multiple of \
+         <code>numerics.sync_interval</code> (1 ms, a scene key), so communication steps that are \
+         multiples of it (1 ms, 5 ms, ...) give the same results. A step that would end after the \
+         stopTime given to fmi2SetupExperiment is refused.</li>\n\
          <li>fmi2GetFMUstate, fmi2SetFMUstate and state serialization are supported; a restored state \
          continues bit for bit.</li>\n</ul>\n",
     );
