@@ -168,11 +168,16 @@ impl Simulation {
     }
 }
 
+/// The largest gap between successive particles, in dx, that [`connected_extent`] still climbs: with
+/// 2 dx the level dropped to 0.05–0.2 m for single outputs of disordered late sloshing, where the thin
+/// band along the wall has holes.
+pub const CONNECTED_GAP: f64 = 4.0;
+
 /// How far the water reaches from a wall along a band of particles, as a gauge would read it: the
-/// coordinates `ys` of the band's particles (heights along a side wall for the run-up), sorted, climbed from the wall (the first within 2 dx of
-/// it) while successive values are at most 2 dx apart; the end of that climb + dx/2. Spray detached from
-/// the sheet does not count: the farthest particle would make the maxima a matter of single drops.
-/// 0 where the band is dry at the wall.
+/// coordinates `ys` of the band's particles (heights along a side wall for the run-up), sorted, climbed
+/// from the wall (the first within 2 dx of it) while successive values are at most `CONNECTED_GAP` dx
+/// apart; the end of that climb + dx/2. Spray detached from the sheet does not count: the farthest
+/// particle would make the maxima a matter of single drops. 0 where the band is dry at the wall.
 pub fn connected_extent(ys: &mut [f64], dx: f64) -> f64 {
     ys.sort_by(f64::total_cmp);
     let Some(&lowest) = ys.first() else {
@@ -183,7 +188,7 @@ pub fn connected_extent(ys: &mut [f64], dx: f64) -> f64 {
     }
     let mut top = lowest;
     for &y in ys.iter().skip(1) {
-        if y - top > 2.0 * dx {
+        if y - top > CONNECTED_GAP * dx {
             break;
         }
         top = y;
@@ -199,7 +204,7 @@ mod tests {
     fn the_level_stops_at_the_first_gap_and_ignores_spray() {
         let dx = 0.01;
         let mut sheet: Vec<f64> = (0..30).map(|k| (k as f64 + 0.5) * dx).collect();
-        sheet.push(0.5); // a drop high up the wall
+        sheet.push(0.5); // a drop high up the wall, 20 dx above the sheet
         assert!((connected_extent(&mut sheet, dx) - 0.30).abs() < 1e-12);
         let mut dry = vec![0.2, 0.21];
         assert_eq!(connected_extent(&mut dry, dx), 0.0);
