@@ -104,6 +104,12 @@ def case_id(case):
     return "_".join(parts)
 
 
+def by_window(t, difference):
+    """max |difference| from release up to contact + w, for the report's windows w."""
+    return {f"{w:g}": float(np.abs(difference[t <= CONTACT_TIME + w + 1e-9]).max(initial=0.0))
+            for w in (0.05, 0.1, 0.2, 0.3)}
+
+
 def run_case(case, fmu, fmu_digest, plunge_cli):
     """Runs one case in this process; returns the record stored in the cache."""
     kwargs = {k: v for k, v in case.items() if k not in ("group", "compare")}
@@ -143,15 +149,11 @@ def run_case(case, fmu, fmu_digest, plunge_cli):
         keep_h = np.concatenate([[True], np.diff(t_h) > 0])
         grid = t_m[keep]
         self_diff = np.interp(grid, t_h[keep_h], half["penetration"][keep_h]) - mono["penetration"][keep]
-        record["monolithic_self_difference_by_window"] = {
-            f"{w:g}": float(np.abs(self_diff[grid <= CONTACT_TIME + w + 1e-9]).max(initial=0.0))
-            for w in (0.05, 0.1, 0.2, 0.3)}
+        record["monolithic_self_difference_by_window"] = by_window(grid, self_diff)
         curves = OUT / "curves"
         curves.mkdir(parents=True, exist_ok=True)
         write_csv(curves / f"{case_id(case)}.csv", {k: cmp[k] for k in ("t", "coupled", "monolithic", "difference")})
-        record["penetration_difference_by_window"] = {
-            f"{w:g}": float(np.abs(cmp["difference"][cmp["t"] <= CONTACT_TIME + w + 1e-9]).max(initial=0.0))
-            for w in (0.05, 0.1, 0.2, 0.3)}
+        record["penetration_difference_by_window"] = by_window(cmp["t"], cmp["difference"])
         record["penetration_difference"] = cmp["max_abs"]
         record["penetration_compared_until"] = cmp["until"]
         record["penetration_difference_at_contact"] = float(np.interp(CONTACT_TIME, cmp["t"], cmp["difference"]))

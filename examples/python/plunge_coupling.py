@@ -340,6 +340,15 @@ def run_free_fall(case: FreeFallCase, fmu_path=None, progress=None, fmu: PlungeF
                                 ("energy_drift", energy - energy0 - work - external_work)]:
                 rows[name].append(value)
 
+        def step_with(acc):
+            """One FMU step from the body's state (p, v) with acceleration `acc`; its outputs and force_mean."""
+            fmu.set({"body.x": p[0], "body.y": p[1], "body.vx": v[0], "body.vy": v[1],
+                     "body.ax": acc[0], "body.ay": acc[1]})
+            fmu.do_step(case.h)
+            result.fmu_steps += 1
+            step_out = dict(zip(OUTPUTS, fmu.get(*OUTPUTS)))
+            return step_out, np.array([step_out["force_mean.x"], step_out["force_mean.y"]])
+
         out0 = {**out, "force_mean.x": F_prev[0], "force_mean.y": F_prev[1]}
         record(0.0, a_prev, out0, 0, 0.0)
         n_steps = round(case.t_end / case.h)
@@ -375,12 +384,7 @@ def run_free_fall(case: FreeFallCase, fmu_path=None, progress=None, fmu: PlungeF
                 # body's support) the bracket closes on the jump instead of the residual vanishing.
                 low, high = np.full(2, -np.inf), np.full(2, np.inf)
                 for k in range(case.max_iterations):
-                    fmu.set({"body.x": p[0], "body.y": p[1], "body.vx": v[0], "body.vy": v[1],
-                             "body.ax": a[0], "body.ay": a[1]})
-                    fmu.do_step(h)
-                    result.fmu_steps += 1
-                    out = dict(zip(OUTPUTS, fmu.get(*OUTPUTS)))
-                    F = np.array([out["force_mean.x"], out["force_mean.y"]])
+                    out, F = step_with(a)
                     r = (F + u) / m + g - a
                     residual = float(np.linalg.norm(r)) / max(float(np.linalg.norm(a)), GRAVITY)
                     iterations = k + 1
@@ -400,12 +404,7 @@ def run_free_fall(case: FreeFallCase, fmu_path=None, progress=None, fmu: PlungeF
                         # Not converged: redo the step with the iterate of the smallest residual.
                         fmu.restore(saved)
                         a = best[1]
-                        fmu.set({"body.x": p[0], "body.y": p[1], "body.vx": v[0], "body.vy": v[1],
-                                 "body.ax": a[0], "body.ay": a[1]})
-                        fmu.do_step(h)
-                        result.fmu_steps += 1
-                        out = dict(zip(OUTPUTS, fmu.get(*OUTPUTS)))
-                        F = np.array([out["force_mean.x"], out["force_mean.y"]])
+                        out, F = step_with(a)
                         residual = best[0]
                         break
                     if r_prev is not None:
@@ -418,12 +417,7 @@ def run_free_fall(case: FreeFallCase, fmu_path=None, progress=None, fmu: PlungeF
                     fmu.restore(saved)
                 fmu.free_state(saved)
             else:
-                fmu.set({"body.x": p[0], "body.y": p[1], "body.vx": v[0], "body.vy": v[1],
-                         "body.ax": a[0], "body.ay": a[1]})
-                fmu.do_step(h)
-                result.fmu_steps += 1
-                out = dict(zip(OUTPUTS, fmu.get(*OUTPUTS)))
-                F = np.array([out["force_mean.x"], out["force_mean.y"]])
+                out, F = step_with(a)
                 # Newton's law residual of the step (the lag of the partitioned schemes).
                 residual = float(np.linalg.norm((F + u) / m + g - a)) / max(float(np.linalg.norm(a)), GRAVITY)
             step = v * h + 0.5 * a * h * h
