@@ -598,13 +598,13 @@ impl Simulation {
         let preconditioner = Preconditioner::new(numerics.preconditioner, &system.matrix);
         // Solves the system for one right-hand side (warm start in `x`); a solve that does not converge
         // stops the step with the figures.
-        let solve = |rhs: &[f64], x: &mut [f64]| -> Result<u64, SimulationError> {
+        let solve = |rhs: &[f64], x: &mut [f64], tolerance: f64| -> Result<u64, SimulationError> {
             let report = bicgstab::solve(
                 &system.matrix,
                 &preconditioner,
                 rhs,
                 x,
-                numerics.ppe_tolerance,
+                tolerance,
                 numerics.ppe_max_iterations,
             );
             if report.converged {
@@ -614,11 +614,11 @@ impl Simulation {
                     time,
                     iterations: report.iterations,
                     residual: report.relative_residual,
-                    tolerance: numerics.ppe_tolerance,
+                    tolerance,
                 })
             }
         };
-        let mut iterations = solve(&rhs, &mut solution)?;
+        let mut iterations = solve(&rhs, &mut solution, numerics.ppe_tolerance)?;
 
         // Body load from a pressure field: −Σ p_s n ΔΓ over the outer ring, with the pressure carried from the
         // ring (at r − dx/2) to the surface by the Neumann gradient ρ₀(g − a).
@@ -704,7 +704,14 @@ impl Simulation {
                     .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
                     .collect();
                 if refresh {
-                    iterations += solve(&rhs_axis, &mut x)?;
+                    // A free body needs the responses only to close Newton's law (see `response_tolerance`); a
+                    // prescribed body reports them as its added mass.
+                    let tolerance = if free {
+                        numerics.response_tolerance
+                    } else {
+                        numerics.ppe_tolerance
+                    };
+                    iterations += solve(&rhs_axis, &mut x, tolerance)?;
                 }
                 response_forces[axis] = surface_force(&x, &gma);
                 *response = x;

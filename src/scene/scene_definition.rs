@@ -118,6 +118,13 @@ pub struct Numerics {
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
     /// many steps and reuses them in between; 1 solves them every step (default 4).
     pub added_mass_refresh: usize,
+    /// Relative residual at which a free body's two added-mass response solves stop (default 1e-3). They
+    /// enter the pressure only multiplied by the change of the body's acceleration within a step, and
+    /// Newton's law through the 2×2 added-mass matrix, where an error δM moves the acceleration by
+    /// δM (a − a₀)/(m + M): at 1e-6 they took half of all iterations of a water entry, and 1e-3 moved its
+    /// penetration by 1e-11 m. The estimate a prescribed body reports (the FMU's `added_mass` output)
+    /// is solved to `ppe_tolerance`.
+    pub response_tolerance: f64,
     /// α of a numerical viscosity ν_a = α h c₀ between fluid particles, c₀ = √(g H₀) the gravity-wave speed
     /// of the initial water, added to ν in the Morris term (not against walls or the body, whose friction
     /// stays physical). It damps grid-scale shear modes that the approximate projection leaves undamped
@@ -159,6 +166,7 @@ impl Default for Numerics {
             ppe_max_iterations: 2000,
             density_invariance: 0.0,
             added_mass_refresh: 4,
+            response_tolerance: 1e-3,
             artificial_viscosity: 0.005,
             shifting: true,
             shifting_coefficient: 4.0,

@@ -110,6 +110,13 @@ impl Scene {
             format!("must be in (0, 1), got {}", n.ppe_tolerance),
         )?;
         require(
+            n.response_tolerance.is_finite()
+                && n.response_tolerance > 0.0
+                && n.response_tolerance < 1.0,
+            "numerics.response_tolerance",
+            format!("must be in (0, 1), got {}", n.response_tolerance),
+        )?;
+        require(
             n.ppe_max_iterations > 0,
             "numerics.ppe_max_iterations",
             "must be at least 1",
