@@ -50,13 +50,18 @@ impl Preconditioner {
     }
 }
 
-/// L (unit lower) and U factors sharing one CSR pattern with columns sorted in each row.
+/// L (unit lower) and U factors of ILU(0), stored apart for the two triangular sweeps: the strictly lower
+/// part of L, the strictly upper part of U and the inverse of U's diagonal, so that each sweep streams
+/// through its own contiguous entries and multiplies instead of dividing (measured: the two sweeps 0.38–0.44
+/// ms against 0.51–0.53 ms on one pattern of 441 k entries at dx = 5 mm; f32 entries were no faster).
 pub struct IncompleteLu {
-    row_start: Vec<usize>,
-    column: Vec<u32>,
-    value: Vec<f64>,
-    /// Position of the diagonal entry in each row.
-    diagonal_at: Vec<usize>,
+    lower_start: Vec<u32>,
+    lower_column: Vec<u32>,
+    lower_value: Vec<f64>,
+    upper_start: Vec<u32>,
+    upper_column: Vec<u32>,
+    upper_value: Vec<f64>,
+    inverse_diagonal: Vec<f64>,
 }
 
 impl IncompleteLu {
@@ -77,7 +82,7 @@ impl IncompleteLu {
                 value[s + k] = v;
             }
         }
-        let row_start = a.row_start.clone();
+        let row_start = &a.row_start;
         let mut diagonal_at = vec![0; n];
         for row in 0..n {
             let (s, e) = (row_start[row], row_start[row + 1]);
@@ -111,30 +116,57 @@ impl IncompleteLu {
                 position[column[k] as usize] = usize::MAX;
             }
         }
-        Self {
-            row_start,
-            column,
-            value,
-            diagonal_at,
+        let mut lu = Self {
+            lower_start: Vec::with_capacity(n + 1),
+            lower_column: Vec::new(),
+            lower_value: Vec::new(),
+            upper_start: Vec::with_capacity(n + 1),
+            upper_column: Vec::new(),
+            upper_value: Vec::new(),
+            inverse_diagonal: Vec::with_capacity(n),
+        };
+        lu.lower_start.push(0);
+        lu.upper_start.push(0);
+        for i in 0..n {
+            for k in row_start[i]..diagonal_at[i] {
+                lu.lower_column.push(column[k]);
+                lu.lower_value.push(value[k]);
+            }
+            for k in diagonal_at[i] + 1..row_start[i + 1] {
+                lu.upper_column.push(column[k]);
+                lu.upper_value.push(value[k]);
+            }
+            lu.lower_start.push(lu.lower_column.len() as u32);
+            lu.upper_start.push(lu.upper_column.len() as u32);
+            lu.inverse_diagonal.push(1.0 / value[diagonal_at[i]]);
         }
+        lu
     }
 
     /// z = U⁻¹ L⁻¹ r.
     pub fn solve(&self, r: &[f64], z: &mut [f64]) {
         let n = r.len();
         for i in 0..n {
-            let mut s = r[i];
-            for k in self.row_start[i]..self.diagonal_at[i] {
-                s -= self.value[k] * z[self.column[k] as usize];
+            let (s, e) = (
+                self.lower_start[i] as usize,
+                self.lower_start[i + 1] as usize,
+            );
+            let mut sum = r[i];
+            for (&c, &v) in self.lower_column[s..e].iter().zip(&self.lower_value[s..e]) {
+                sum -= v * z[c as usize];
             }
-            z[i] = s;
+            z[i] = sum;
         }
         for i in (0..n).rev() {
-            let mut s = z[i];
-            for k in self.diagonal_at[i] + 1..self.row_start[i + 1] {
-                s -= self.value[k] * z[self.column[k] as usize];
+            let (s, e) = (
+                self.upper_start[i] as usize,
+                self.upper_start[i + 1] as usize,
+            );
+            let mut sum = z[i];
+            for (&c, &v) in self.upper_column[s..e].iter().zip(&self.upper_value[s..e]) {
+                sum -= v * z[c as usize];
             }
-            z[i] = s / self.value[self.diagonal_at[i]];
+            z[i] = sum * self.inverse_diagonal[i];
         }
     }
 }

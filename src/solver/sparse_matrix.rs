@@ -21,14 +21,24 @@ impl SparseMatrix {
         self.value.len()
     }
 
-    /// y = A x. Each row is summed in its stored order, so the result does not depend on threads.
+    /// y = A x. Each row is summed in its stored order, so the result does not depend on threads. Rows
+    /// go to the threads in blocks of `ROWS_PER_TASK`: one task per row cost more in scheduling than the
+    /// ~35 products of a row.
     pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
-        y.par_iter_mut().enumerate().for_each(|(row, out)| {
-            let mut s = 0.0;
-            for k in self.row_start[row]..self.row_start[row + 1] {
-                s += self.value[k] * x[self.column[k] as usize];
-            }
-            *out = s;
-        });
+        const ROWS_PER_TASK: usize = 512;
+        y.par_chunks_mut(ROWS_PER_TASK)
+            .enumerate()
+            .for_each(|(chunk, out)| {
+                let first = chunk * ROWS_PER_TASK;
+                for (offset, y_row) in out.iter_mut().enumerate() {
+                    let row = first + offset;
+                    let (s, e) = (self.row_start[row], self.row_start[row + 1]);
+                    let mut sum = 0.0;
+                    for (&c, &v) in self.column[s..e].iter().zip(&self.value[s..e]) {
+                        sum += v * x[c as usize];
+                    }
+                    *y_row = sum;
+                }
+            });
     }
 }
