@@ -291,6 +291,11 @@ impl Simulation {
 
     /// The Δt the next step would take: Δt ≤ C h / v, Δt ≤ ¼√(h/a), Δt ≤ h²/(8ν), the body moving at most
     /// 0.15 dx, and Δt ≤ `numerics.dt_max`. v is at least the gravity-wave speed √(g H) of the initial water.
+    ///
+    /// A body out of the fluid's reach (its surface farther than the kernel support plus dx from every
+    /// fluid particle) moves ballistically and exactly (x += v Δt + ½ a Δt²), so neither its speed in the
+    /// Courant limit nor the 0.15 dx limit applies: it may close half its gap to the fluid in a step. The
+    /// reference drop falls 0.32 s through air at up to 3.13 m/s before it touches the water.
     pub fn stable_dt(&self) -> f64 {
         let st = &self.state;
         let nf = st.particles.fluid_count;
@@ -303,8 +308,20 @@ impl Simulation {
         let body_speed = st.body.as_ref().map_or(0.0, |b| {
             b.velocity.norm() + b.angular_velocity.abs() * b.radius
         });
+        // The body's clearance beyond the fluid's reach (≤ 0 in contact).
+        let clearance = st.body.as_ref().map_or(0.0, |b| {
+            let nearest = self.pool.install(|| {
+                st.particles.position[..nf]
+                    .par_iter()
+                    .map(|x| (x - b.center).norm())
+                    .reduce(|| f64::INFINITY, f64::min)
+            });
+            nearest - b.radius - self.kernels.search_radius() - self.dx
+        });
+        let body_in_reach = clearance <= 0.0;
         let wave_speed = (self.scene.fluid.gravity * self.initial_fluid_height).sqrt();
-        let v = max_speed.max(body_speed).max(wave_speed).max(1e-6);
+        let courant_body_speed = if body_in_reach { body_speed } else { 0.0 };
+        let v = max_speed.max(courant_body_speed).max(wave_speed).max(1e-6);
         let n = &self.scene.numerics;
         let mut dt = n.cfl * self.h / v;
         if st.max_acceleration > 0.0 {
@@ -315,7 +332,12 @@ impl Simulation {
             dt = dt.min(0.125 * self.h * self.h / viscosity);
         }
         if body_speed > 0.0 {
-            dt = dt.min(0.15 * self.dx / body_speed);
+            dt = dt.min(if body_in_reach {
+                0.15 * self.dx / body_speed
+            } else {
+                // The gap closes at most at the body's speed plus the fastest fluid particle's.
+                (0.5 * clearance).max(0.15 * self.dx) / (body_speed + max_speed)
+            });
         }
         let stiffness = self.scene.free_surface.repulsion_stiffness;
         if stiffness > 0.0 {
