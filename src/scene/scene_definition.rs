@@ -106,7 +106,9 @@ pub struct Numerics {
     /// times, an FMU's communication points) get results independent of where they stop. 0: no grid
     /// (default 1e-3).
     pub sync_interval: f64,
-    /// Relative residual at which the pressure solve stops (default 1e-6).
+    /// Relative residual at which the pressure solve stops (default 1e-5: against 1e-6, the Greenhow & Lin
+    /// penetration moved by 1e-7 m, the still tank's pressure error stayed at 4.9e-5 and the sloshing
+    /// tank's spurious energy did not grow, with 16–40 % fewer iterations; docs/benchmarks.md).
     pub ppe_tolerance: f64,
     /// Preconditioner of the pressure solve: `ilu0` or `jacobi` (default `ilu0`).
     pub preconditioner: PreconditionerChoice,
@@ -161,7 +163,7 @@ impl Default for Numerics {
             cfl: 0.2,
             dt_max: 2e-3,
             sync_interval: 1e-3,
-            ppe_tolerance: 1e-6,
+            ppe_tolerance: 1e-5,
             preconditioner: PreconditionerChoice::Ilu0,
             ppe_max_iterations: 2000,
             density_invariance: 0.0,
