@@ -29,6 +29,15 @@ def load(name):
     return {"name": name, "folder": folder, "summary": summary, "series": series}
 
 
+def provenance(run):
+    """' (note)' for a run whose folder holds provenance.txt: one made by another build than the others."""
+    path = os.path.join(run["folder"], "provenance.txt")
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        return f" ({f.readline().strip()})"
+
+
 def cost(run):
     s = run["summary"]
     return (f"{s['dx'] * 1000:g} | {s['fluid_particles']} | {s['total_particles']} | {s['steps']} | "
@@ -104,7 +113,7 @@ def main():
         run = load(f"greenhow_lin_dx{dx}")
         if run:
             rms = run["summary"]["metrics"].get("penetration_rms_m")
-            rows.append(f"{cost(run)} | {rms * 1000:.2f}" if rms is not None else f"{cost(run)} | —")
+            rows.append(f"{cost(run)} | " + (f"{rms * 1000:.2f}" if rms is not None else "—") + provenance(run))
     if rows:
         out += ["## Greenhow & Lin (1983) entry, density 500, 2.955 m/s", "",
                 COST_HEADER + " | penetration RMS error [mm], points up to 0.12 s", "--- | " * 8 + "---", *rows, ""]

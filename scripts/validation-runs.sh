@@ -2,11 +2,12 @@
 # Runs the validation cases of docs/validation.md at full resolution and writes their outputs under
 # out/validation/<case>/; scripts/validation-report.py then turns them into docs/validation.md.
 # Usage: scripts/validation-runs.sh [PREFIX...]   (no argument: every case; a prefix selects the cases
-# whose names start with it, e.g. greenhow_lin_dx5). THREADS=n sets the thread count (default 1).
+# whose names start with it, e.g. greenhow_lin_dx5). THREADS=n sets the thread count (default 1); PLUNGE=path
+# runs another binary (a frozen copy, so that a rebuild during the runs does not mix builds).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-plunge=./target/release/plunge
+plunge="${PLUNGE:-./target/release/plunge}"
 [ -x "$plunge" ] || cargo build --release -p plunge-cli
 threads="${THREADS:-1}"
 out=out/validation

@@ -7,6 +7,7 @@ use crate::particles::{ParticleKind, Particles, WallSide};
 use crate::rigid_body::{PrescribedKinematics, RigidBody};
 use crate::scene::{BodyMotion, Scene};
 use crate::solver::bicgstab;
+use crate::solver::block_ilu;
 use crate::solver::neighbour_search::{build_neighbour_lists, CellGrid, NeighbourLists};
 use crate::solver::parallel::ordered_sum;
 use crate::solver::preconditioner::Preconditioner;
@@ -617,7 +618,28 @@ impl Simulation {
             .iter()
             .map(|&p| st.particles.pressure[p as usize])
             .collect();
-        let preconditioner = Preconditioner::new(numerics.preconditioner, &system.matrix);
+        // ILU(0) in strips: the unknowns within half a kernel support of a cut between strips are that
+        // cut's separator (block_ilu), so the strips' interiors are factored and swept in parallel.
+        let strips = numerics.ilu_blocks.max(1);
+        let class_of_row: Vec<u32> = system
+            .particle_of
+            .iter()
+            .map(|&p| {
+                block_ilu::class_of(
+                    positions[p as usize].x,
+                    self.scene.basin.width,
+                    strips,
+                    0.5 * kernels.search_radius(),
+                )
+            })
+            .collect();
+        let preconditioner = Preconditioner::with_classes(
+            numerics.preconditioner,
+            &system.matrix,
+            &class_of_row,
+            strips,
+            2 * strips - 1,
+        );
         // Solves the system for one right-hand side (warm start in `x`); a solve that does not converge
         // stops the step with the figures.
         let solve = |rhs: &[f64], x: &mut [f64], tolerance: f64| -> Result<u64, SimulationError> {

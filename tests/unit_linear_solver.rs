@@ -158,3 +158,96 @@ fn a_warm_start_at_the_solution_takes_no_iteration() {
     assert_eq!(report.iterations, 0);
     assert!(report.converged);
 }
+
+/// Classes of the unknowns of an n × n grid (x = column) for `strips` strips, separators of half-width
+/// `half` around the cuts; with the strips' counts for `Preconditioner::with_classes`.
+fn grid_classes(n: usize, strips: usize, half: f64) -> Vec<u32> {
+    (0..n * n)
+        .map(|i| plunge::solver::block_ilu::class_of((i % n) as f64 + 0.5, n as f64, strips, half))
+        .collect()
+}
+
+#[test]
+fn ilu0_in_the_separator_ordering_is_ilu0_of_the_renumbered_matrix() {
+    let n = 24;
+    let dense = convection_diffusion(n, 1.5);
+    let a = csr(&dense);
+    // The 5-point stencil couples columns one apart: separators half a column wide and more cut it.
+    let classes = grid_classes(n, 3, 0.6);
+    assert!(
+        classes.iter().any(|&c| c >= 3),
+        "there are separator unknowns"
+    );
+    let separated = Preconditioner::with_classes(PreconditionerChoice::Ilu0, &a, &classes, 3, 5);
+    // The same renumbering by hand: rows sorted by class, stable.
+    let mut order: Vec<usize> = (0..n * n).collect();
+    order.sort_by_key(|&i| classes[i]);
+    let renumbered: Vec<Vec<f64>> = order
+        .iter()
+        .map(|&i| order.iter().map(|&j| dense[i][j]).collect())
+        .collect();
+    let whole = Preconditioner::new(PreconditionerChoice::Ilu0, &csr(&renumbered));
+    let r: Vec<f64> = (0..n * n).map(|i| ((i * 17) % 13) as f64 - 6.0).collect();
+    let r_renumbered: Vec<f64> = order.iter().map(|&i| r[i]).collect();
+    let mut z = vec![0.0; n * n];
+    let mut z_renumbered = vec![0.0; n * n];
+    pool().install(|| separated.apply(&r, &mut z));
+    whole.apply(&r_renumbered, &mut z_renumbered);
+    for (k, &i) in order.iter().enumerate() {
+        assert!(
+            (z[i] - z_renumbered[k]).abs() <= 1e-13 * z_renumbered[k].abs().max(1.0),
+            "row {i}: {} vs {}",
+            z[i],
+            z_renumbered[k]
+        );
+    }
+}
+
+#[test]
+fn the_separator_ordering_gives_the_same_bits_with_one_and_two_threads_and_converges() {
+    let n = 30;
+    let dense = convection_diffusion(n, 2.0);
+    let a = csr(&dense);
+    let exact: Vec<f64> = (0..n * n).map(|i| ((i * 13) % 7) as f64 - 3.0).collect();
+    let b = dense_product(&dense, &exact);
+    let solve_with = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let classes = grid_classes(n, 4, 0.6);
+            let m = Preconditioner::with_classes(PreconditionerChoice::Ilu0, &a, &classes, 4, 7);
+            let mut x = vec![0.0; n * n];
+            let report = bicgstab::solve(&a, &m, &b, &mut x, 1e-10, 1000);
+            (report, x)
+        })
+    };
+    let (one, x1) = solve_with(1);
+    let (two, x2) = solve_with(2);
+    assert!(one.converged, "{one:?}");
+    assert_eq!(one.iterations, two.iterations);
+    assert!(x1.iter().zip(&x2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    let error = x1
+        .iter()
+        .zip(&exact)
+        .map(|(x, e)| (x - e).abs())
+        .fold(0.0, f64::max);
+    assert!(error < 1e-7, "max error {error}");
+}
+
+#[test]
+fn classes_that_do_not_separate_still_give_a_valid_preconditioner() {
+    // Separators too thin for the stencil: the entries between interiors are left out (block-Jacobi on
+    // those couplings), and the solve still converges.
+    let n = 20;
+    let dense = convection_diffusion(n, 1.0);
+    let a = csr(&dense);
+    let classes = grid_classes(n, 2, 0.0);
+    let m = Preconditioner::with_classes(PreconditionerChoice::Ilu0, &a, &classes, 2, 3);
+    let exact: Vec<f64> = (0..n * n).map(|i| (i % 5) as f64).collect();
+    let b = dense_product(&dense, &exact);
+    let mut x = vec![0.0; n * n];
+    let report = pool().install(|| bicgstab::solve(&a, &m, &b, &mut x, 1e-10, 1000));
+    assert!(report.converged, "{report:?}");
+}

@@ -117,6 +117,11 @@ impl Scene {
             format!("must be in (0, 1), got {}", n.response_tolerance),
         )?;
         require(
+            (1..=64).contains(&n.ilu_blocks),
+            "numerics.ilu_blocks",
+            format!("must be from 1 to 64, got {}", n.ilu_blocks),
+        )?;
+        require(
             n.ppe_max_iterations > 0,
             "numerics.ppe_max_iterations",
             "must be at least 1",
