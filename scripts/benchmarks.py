@@ -149,8 +149,8 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="solver threads per run (default 1)")
     ap.add_argument("--no-options", action="store_true",
                     help="do not run the options study (its rows come from the cache, whatever binary made them)")
-    ap.add_argument("--cached-dx", default="",
-                    help="spacings in mm whose rows come from the cache only (whatever binary), never run")
+    ap.add_argument("--cached", default="",
+                    help="runs (e.g. greenhow_lin_dx2.5) that come from the cache only (whatever binary), never run")
     ap.add_argument("--fresh", action="store_true", help="rerun everything")
     ap.add_argument("--reference-only", action="store_true", help="run only the reference run (1 and 2 threads)")
     ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
@@ -160,7 +160,7 @@ def main():
         subprocess.run(["cargo", "build", "--release", "-p", "plunge-cli"], cwd=ROOT, check=True)
     digest = binary_digest(args.plunge)
     spacings = [float(d) for d in args.dx.split(",")]
-    cached_spacings = [float(d) for d in args.cached_dx.split(",") if d]
+    cached_names = {n for n in args.cached.split(",") if n}
 
     jobs = []
     for dx in sorted(spacings):  # finest first: it is the longest, and the reference of constant_speed
@@ -169,7 +169,8 @@ def main():
     option_jobs = [(f"{case}_dx{OPTION_DX_MM:g}_{label.replace('=', '_')}", case, OPTION_DX_MM, extra)
                    for case in ("greenhow_lin", "constant_speed")
                    for label, extra in OPTIONS.items() if label != "default"]
-    cached_jobs = [(f"{case}_dx{dx:g}", case, dx, []) for dx in cached_spacings for case in SWEPT_CASES]
+    cached_jobs = [j for j in jobs if j[0] in cached_names]
+    jobs = [j for j in jobs if j[0] not in cached_names]
     if args.no_options:
         cached_jobs += option_jobs
     else:
