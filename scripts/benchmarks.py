@@ -169,26 +169,19 @@ def main():
     option_jobs = [(f"{case}_dx{OPTION_DX_MM:g}_{label.replace('=', '_')}", case, OPTION_DX_MM, extra)
                    for case in ("greenhow_lin", "constant_speed")
                    for label, extra in OPTIONS.items() if label != "default"]
-    cached_jobs = [j for j in jobs if j[0] in cached_names]
-    jobs = [j for j in jobs if j[0] not in cached_names]
-    if args.no_options:
-        cached_jobs += option_jobs
-    else:
+    if not args.no_options:
         jobs += option_jobs
+    # Runs taken from the cache (whatever binary made them), never rerun: the named ones, the options
+    # study with --no-options, everything but the reference run with --reference-only.
+    cached_jobs = [j for j in jobs if j[0] in cached_names or args.reference_only]
+    cached_jobs += option_jobs if args.no_options else []
+    jobs = [j for j in jobs if j not in cached_jobs]
     started = time.time()
     records = {}
     for (n, c, d, e) in cached_jobs:
         path = OUT / n / "record.json"
         if path.is_file():
             records[n] = json.loads(path.read_text())
-    spacings = sorted(set(spacings) | {d for (n, c, d, e) in cached_jobs if n in records and d != OPTION_DX_MM})
-    if args.reference_only:
-        # The other sections from their cached runs (whatever binary made them), nothing rerun.
-        for (n, c, d, e) in jobs:
-            path = OUT / n / "record.json"
-            if path.is_file():
-                records[n] = json.loads(path.read_text())
-        jobs = []
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         futures = {pool.submit(run_one, args.plunge, digest, n, c, d, e, args.threads, args.fresh): n
                    for (n, c, d, e) in jobs}

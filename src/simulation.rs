@@ -309,16 +309,21 @@ impl Simulation {
         let body_speed = st.body.as_ref().map_or(0.0, |b| {
             b.velocity.norm() + b.angular_velocity.abs() * b.radius
         });
-        // The body's clearance beyond the fluid's reach (≤ 0 in contact).
-        let clearance = st.body.as_ref().map_or(0.0, |b| {
-            let nearest = self.pool.install(|| {
-                st.particles.position[..nf]
-                    .par_iter()
-                    .map(|x| (x - b.center).norm())
-                    .reduce(|| f64::INFINITY, f64::min)
+        // The moving body's clearance beyond the fluid's reach (≤ 0 in contact); a body at rest has no
+        // speed limit to relax.
+        let clearance = st
+            .body
+            .as_ref()
+            .filter(|_| body_speed > 0.0)
+            .map_or(0.0, |b| {
+                let nearest = self.pool.install(|| {
+                    st.particles.position[..nf]
+                        .par_iter()
+                        .map(|x| (x - b.center).norm())
+                        .reduce(|| f64::INFINITY, f64::min)
+                });
+                nearest - b.radius - self.kernels.search_radius() - self.dx
             });
-            nearest - b.radius - self.kernels.search_radius() - self.dx
-        });
         let body_in_reach = clearance <= 0.0;
         let wave_speed = (self.scene.fluid.gravity * self.initial_fluid_height).sqrt();
         let courant_body_speed = if body_in_reach { body_speed } else { 0.0 };
@@ -620,7 +625,7 @@ impl Simulation {
             .collect();
         // ILU(0) in strips: the unknowns within half a kernel support of a cut between strips are that
         // cut's separator (block_ilu), so the strips' interiors are factored and swept in parallel.
-        let strips = numerics.ilu_blocks.max(1);
+        let strips = numerics.ilu_blocks;
         let class_of_row: Vec<u32> = system
             .particle_of
             .iter()
@@ -633,12 +638,11 @@ impl Simulation {
                 )
             })
             .collect();
-        let preconditioner = Preconditioner::with_classes(
+        let preconditioner = Preconditioner::with_strips(
             numerics.preconditioner,
             &system.matrix,
             &class_of_row,
             strips,
-            2 * strips - 1,
         );
         // Solves the system for one right-hand side (warm start in `x`); a solve that does not converge
         // stops the step with the figures.

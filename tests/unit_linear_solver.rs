@@ -55,9 +55,9 @@ fn dense_product(a: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-fn pool() -> rayon::ThreadPool {
+fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
+        .num_threads(threads)
         .build()
         .unwrap()
 }
@@ -70,7 +70,7 @@ fn the_sparse_product_matches_the_dense_one() {
         .map(|i| ((i * 37) % 11) as f64 - 5.0)
         .collect();
     let mut y = vec![0.0; a.rows()];
-    pool().install(|| a.multiply(&x, &mut y));
+    pool(2).install(|| a.multiply(&x, &mut y));
     let expected = dense_product(&dense, &x);
     for (got, want) in y.iter().zip(&expected) {
         assert!(
@@ -117,7 +117,7 @@ fn bicgstab_solves_a_non_symmetric_system_to_its_tolerance_with_either_precondit
         let preconditioner = Preconditioner::new(choice, &a);
         let mut x = vec![0.0; a.rows()];
         let report =
-            pool().install(|| bicgstab::solve(&a, &preconditioner, &b, &mut x, 1e-10, 1000));
+            pool(2).install(|| bicgstab::solve(&a, &preconditioner, &b, &mut x, 1e-10, 1000));
         assert!(report.converged, "{choice:?}: {report:?}");
         let residual = dense_product(&dense, &x)
             .iter()
@@ -160,7 +160,7 @@ fn a_warm_start_at_the_solution_takes_no_iteration() {
 }
 
 /// Classes of the unknowns of an n × n grid (x = column) for `strips` strips, separators of half-width
-/// `half` around the cuts; with the strips' counts for `Preconditioner::with_classes`.
+/// `half` around the cuts, numbered for `Preconditioner::with_strips`.
 fn grid_classes(n: usize, strips: usize, half: f64) -> Vec<u32> {
     (0..n * n)
         .map(|i| plunge::solver::block_ilu::class_of((i % n) as f64 + 0.5, n as f64, strips, half))
@@ -178,7 +178,7 @@ fn ilu0_in_the_separator_ordering_is_ilu0_of_the_renumbered_matrix() {
         classes.iter().any(|&c| c >= 3),
         "there are separator unknowns"
     );
-    let separated = Preconditioner::with_classes(PreconditionerChoice::Ilu0, &a, &classes, 3, 5);
+    let separated = Preconditioner::with_strips(PreconditionerChoice::Ilu0, &a, &classes, 3);
     // The same renumbering by hand: rows sorted by class, stable.
     let mut order: Vec<usize> = (0..n * n).collect();
     order.sort_by_key(|&i| classes[i]);
@@ -191,7 +191,7 @@ fn ilu0_in_the_separator_ordering_is_ilu0_of_the_renumbered_matrix() {
     let r_renumbered: Vec<f64> = order.iter().map(|&i| r[i]).collect();
     let mut z = vec![0.0; n * n];
     let mut z_renumbered = vec![0.0; n * n];
-    pool().install(|| separated.apply(&r, &mut z));
+    pool(2).install(|| separated.apply(&r, &mut z));
     whole.apply(&r_renumbered, &mut z_renumbered);
     for (k, &i) in order.iter().enumerate() {
         assert!(
@@ -211,13 +211,9 @@ fn the_separator_ordering_gives_the_same_bits_with_one_and_two_threads_and_conve
     let exact: Vec<f64> = (0..n * n).map(|i| ((i * 13) % 7) as f64 - 3.0).collect();
     let b = dense_product(&dense, &exact);
     let solve_with = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        pool(threads).install(|| {
             let classes = grid_classes(n, 4, 0.6);
-            let m = Preconditioner::with_classes(PreconditionerChoice::Ilu0, &a, &classes, 4, 7);
+            let m = Preconditioner::with_strips(PreconditionerChoice::Ilu0, &a, &classes, 4);
             let mut x = vec![0.0; n * n];
             let report = bicgstab::solve(&a, &m, &b, &mut x, 1e-10, 1000);
             (report, x)
@@ -244,10 +240,10 @@ fn classes_that_do_not_separate_still_give_a_valid_preconditioner() {
     let dense = convection_diffusion(n, 1.0);
     let a = csr(&dense);
     let classes = grid_classes(n, 2, 0.0);
-    let m = Preconditioner::with_classes(PreconditionerChoice::Ilu0, &a, &classes, 2, 3);
+    let m = Preconditioner::with_strips(PreconditionerChoice::Ilu0, &a, &classes, 2);
     let exact: Vec<f64> = (0..n * n).map(|i| (i % 5) as f64).collect();
     let b = dense_product(&dense, &exact);
     let mut x = vec![0.0; n * n];
-    let report = pool().install(|| bicgstab::solve(&a, &m, &b, &mut x, 1e-10, 1000));
+    let report = pool(2).install(|| bicgstab::solve(&a, &m, &b, &mut x, 1e-10, 1000));
     assert!(report.converged, "{report:?}");
 }

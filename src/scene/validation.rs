@@ -26,6 +26,14 @@ fn non_negative(value: f64, key: &str) -> Result<(), SceneError> {
     )
 }
 
+fn within_open(value: f64, low: f64, high: f64, key: &str) -> Result<(), SceneError> {
+    require(
+        value.is_finite() && value > low && value < high,
+        key,
+        format!("must be in ({low}, {high}), got {value}"),
+    )
+}
+
 impl Scene {
     /// Rejects non-physical or inconsistent values, naming the key.
     pub fn validate(&self) -> Result<(), SceneError> {
@@ -104,17 +112,12 @@ impl Scene {
         )?;
         positive(n.dt_max, "numerics.dt_max")?;
         non_negative(n.sync_interval, "numerics.sync_interval")?;
-        require(
-            n.ppe_tolerance.is_finite() && n.ppe_tolerance > 0.0 && n.ppe_tolerance < 1.0,
-            "numerics.ppe_tolerance",
-            format!("must be in (0, 1), got {}", n.ppe_tolerance),
-        )?;
-        require(
-            n.response_tolerance.is_finite()
-                && n.response_tolerance > 0.0
-                && n.response_tolerance < 1.0,
+        within_open(n.ppe_tolerance, 0.0, 1.0, "numerics.ppe_tolerance")?;
+        within_open(
+            n.response_tolerance,
+            0.0,
+            1.0,
             "numerics.response_tolerance",
-            format!("must be in (0, 1), got {}", n.response_tolerance),
         )?;
         require(
             (1..=64).contains(&n.ilu_blocks),
@@ -139,12 +142,11 @@ impl Scene {
         non_negative(n.shifting_coefficient, "numerics.shifting_coefficient")?;
         non_negative(n.artificial_viscosity, "numerics.artificial_viscosity")?;
         non_negative(n.shifting_max, "numerics.shifting_max")?;
-        require(
-            n.free_surface_threshold.is_finite()
-                && n.free_surface_threshold > 0.0
-                && n.free_surface_threshold < 2.0,
+        within_open(
+            n.free_surface_threshold,
+            0.0,
+            2.0,
             "numerics.free_surface_threshold",
-            format!("must be in (0, 2), got {}", n.free_surface_threshold),
         )?;
         require(
             n.threads <= 1024,

@@ -52,6 +52,43 @@ impl ClassFactors {
     fn contains(&self, row: usize) -> bool {
         (self.first..self.first + self.rows()).contains(&row)
     }
+    /// y = L⁻¹ y on this class's rows (`piece`), reading the rows before the class, renumbered from 0,
+    /// in `earlier`.
+    fn forward(&self, piece: &mut [f64], earlier: &[f64]) {
+        for local in 0..self.rows() {
+            let (s, e) = (self.lower_start[local], self.lower_start[local + 1]);
+            let mut sum = piece[local];
+            for (&c, &v) in self.lower_column[s..e].iter().zip(&self.lower_value[s..e]) {
+                let c = c as usize;
+                sum -= v * if c >= self.first {
+                    piece[c - self.first]
+                } else {
+                    earlier[c]
+                };
+            }
+            piece[local] = sum;
+        }
+    }
+
+    /// x = U⁻¹ y on this class's rows (`piece`), reading the rows after the class in `later`, whose
+    /// first row is renumbered `later_start`.
+    fn backward(&self, piece: &mut [f64], later: &[f64], later_start: usize) {
+        let end = self.first + self.rows();
+        for local in (0..self.rows()).rev() {
+            let (s, e) = (self.upper_start[local], self.upper_start[local + 1]);
+            let mut sum = piece[local];
+            for (&c, &v) in self.upper_column[s..e].iter().zip(&self.upper_value[s..e]) {
+                let c = c as usize;
+                sum -= v * if c < end {
+                    piece[c - self.first]
+                } else {
+                    later[c - later_start]
+                };
+            }
+            piece[local] = sum * self.inverse_diagonal[local];
+        }
+    }
+
     /// u_kk and the strictly upper entries of renumbered row k (which this class holds).
     fn upper_row(&self, k: usize) -> (f64, &[u32], &[f64]) {
         let local = k - self.first;
@@ -77,17 +114,13 @@ pub struct SeparatedIncompleteLu {
 }
 
 impl SeparatedIncompleteLu {
-    /// Factors `a` with row i in class `class_of_row[i]`: classes below `interior_classes` are
-    /// interiors, the others separators (`class_count` in all).
-    pub fn factor(
-        a: &SparseMatrix,
-        class_of_row: &[u32],
-        interior_classes: usize,
-        class_count: usize,
-    ) -> Self {
+    /// Factors `a` with row i in class `class_of_row[i]` as [`class_of`] numbers them for `strips` strips:
+    /// classes below `strips` are interiors, the `strips − 1` after them separators.
+    pub fn factor(a: &SparseMatrix, class_of_row: &[u32], strips: usize) -> Self {
         let n = a.rows();
         assert_eq!(class_of_row.len(), n, "one class per row");
-        let class_count = class_count.max(1);
+        let interior_classes = strips.max(1);
+        let class_count = 2 * interior_classes - 1;
         // Counting sort by class, stable within a class.
         let mut class_start = vec![0usize; class_count + 1];
         for &c in class_of_row {
@@ -105,22 +138,21 @@ impl SeparatedIncompleteLu {
             order[at] = row as u32;
             position_of[row] = at as u32;
         }
-        let interior_classes = interior_classes.min(class_count);
         let separators_start = class_start[interior_classes];
-        let is_interior = |row: usize| row < separators_start;
         let class_range = |c: usize| class_start[c]..class_start[c + 1];
         let context = FactorContext {
             a,
             order: &order,
             position_of: &position_of,
+            separators_start,
         };
         let interiors: Vec<ClassFactors> = (0..interior_classes)
             .into_par_iter()
-            .map(|c| context.factor_class(class_range(c), &[], &is_interior))
+            .map(|c| context.factor_class(class_range(c), &[]))
             .collect();
         let separators: Vec<ClassFactors> = (interior_classes..class_count)
             .into_par_iter()
-            .map(|c| context.factor_class(class_range(c), &interiors, &is_interior))
+            .map(|c| context.factor_class(class_range(c), &interiors))
             .collect();
         Self {
             order,
@@ -134,95 +166,44 @@ impl SeparatedIncompleteLu {
     /// z = (LU)⁻¹ r: forward sweep over the interiors (in parallel), then the separators; backward
     /// sweep over the separators, then the interiors.
     pub fn solve(&self, r: &[f64], z: &mut [f64]) {
-        let mut y: Vec<f64> = self.order.iter().map(|&row| r[row as usize]).collect();
-        let (y_interior, y_separator) = y.split_at_mut(self.separators_start);
-        let sep_offset = self.separators_start;
-        // Forward, interiors: every lower entry lies in the row's own interior.
-        split_by_class(y_interior, &self.interiors)
-            .into_par_iter()
-            .zip(&self.interiors)
-            .for_each(|(piece, class)| {
-                for local in 0..class.rows() {
-                    let (s, e) = (class.lower_start[local], class.lower_start[local + 1]);
-                    let mut sum = piece[local];
-                    for (&c, &v) in class.lower_column[s..e]
-                        .iter()
-                        .zip(&class.lower_value[s..e])
-                    {
-                        sum -= v * piece[c as usize - class.first];
-                    }
-                    piece[local] = sum;
-                }
-            });
-        // Forward, separators: lower entries in the interiors (done) or in the row's own separator.
-        let y_interior: &[f64] = y_interior;
-        split_by_class(y_separator, &self.separators)
-            .into_par_iter()
-            .zip(&self.separators)
-            .for_each(|(piece, class)| {
-                for local in 0..class.rows() {
-                    let (s, e) = (class.lower_start[local], class.lower_start[local + 1]);
-                    let mut sum = piece[local];
-                    for (&c, &v) in class.lower_column[s..e]
-                        .iter()
-                        .zip(&class.lower_value[s..e])
-                    {
-                        let c = c as usize;
-                        sum -= v * if c < sep_offset {
-                            y_interior[c]
-                        } else {
-                            piece[c - class.first]
-                        };
-                    }
-                    piece[local] = sum;
-                }
-            });
-        // Backward, separators: upper entries only in the row's own separator.
-        let mut x = y;
-        let (x_interior, x_separator) = x.split_at_mut(self.separators_start);
-        split_by_class(x_separator, &self.separators)
-            .into_par_iter()
-            .zip(&self.separators)
-            .for_each(|(piece, class)| {
-                for local in (0..class.rows()).rev() {
-                    let (s, e) = (class.upper_start[local], class.upper_start[local + 1]);
-                    let mut sum = piece[local];
-                    for (&c, &v) in class.upper_column[s..e]
-                        .iter()
-                        .zip(&class.upper_value[s..e])
-                    {
-                        sum -= v * piece[c as usize - class.first];
-                    }
-                    piece[local] = sum * class.inverse_diagonal[local];
-                }
-            });
-        // Backward, interiors: upper entries in the row's own interior or in a separator (done).
-        let x_separator: &[f64] = x_separator;
-        split_by_class(x_interior, &self.interiors)
-            .into_par_iter()
-            .zip(&self.interiors)
-            .for_each(|(piece, class)| {
-                for local in (0..class.rows()).rev() {
-                    let (s, e) = (class.upper_start[local], class.upper_start[local + 1]);
-                    let mut sum = piece[local];
-                    for (&c, &v) in class.upper_column[s..e]
-                        .iter()
-                        .zip(&class.upper_value[s..e])
-                    {
-                        let c = c as usize;
-                        sum -= v * if c >= sep_offset {
-                            x_separator[c - sep_offset]
-                        } else {
-                            piece[c - class.first]
-                        };
-                    }
-                    piece[local] = sum * class.inverse_diagonal[local];
-                }
-            });
+        let mut x: Vec<f64> = self.order.iter().map(|&row| r[row as usize]).collect();
+        let (interior, separator) = x.split_at_mut(self.separators_start);
+        // Forward: an interior row's lower entries lie in its own interior; a separator row's in the
+        // interiors (swept before) or its own separator.
+        sweep_classes(interior, &self.interiors, |piece, class| {
+            class.forward(piece, &[])
+        });
+        let interior: &[f64] = interior;
+        sweep_classes(separator, &self.separators, |piece, class| {
+            class.forward(piece, interior)
+        });
+        // Backward: a separator row's upper entries lie in its own separator; an interior row's in its
+        // own interior or the separators (swept before).
+        let (interior, separator) = x.split_at_mut(self.separators_start);
+        sweep_classes(separator, &self.separators, |piece, class| {
+            class.backward(piece, &[], 0)
+        });
+        let separator: &[f64] = separator;
+        let offset = self.separators_start;
+        sweep_classes(interior, &self.interiors, |piece, class| {
+            class.backward(piece, separator, offset)
+        });
         z.par_iter_mut()
             .zip(&self.position_of)
             .for_each(|(zi, &at)| *zi = x[at as usize]);
     }
+}
+
+/// Runs `sweep` on each class's piece of `part` (consecutive, the classes' row counts), in parallel.
+fn sweep_classes(
+    part: &mut [f64],
+    classes: &[ClassFactors],
+    sweep: impl Fn(&mut [f64], &ClassFactors) + Sync,
+) {
+    split_by_class(part, classes)
+        .into_par_iter()
+        .zip(classes)
+        .for_each(|(piece, class)| sweep(piece, class));
 }
 
 /// Cuts `part` into consecutive pieces of the classes' row counts.
@@ -242,6 +223,8 @@ struct FactorContext<'a> {
     a: &'a SparseMatrix,
     order: &'a [u32],
     position_of: &'a [u32],
+    /// Renumbered rows below this are interiors.
+    separators_start: usize,
 }
 
 impl FactorContext<'_> {
@@ -253,8 +236,8 @@ impl FactorContext<'_> {
         &self,
         rows: std::ops::Range<usize>,
         finished: &[ClassFactors],
-        is_interior: &dyn Fn(usize) -> bool,
     ) -> ClassFactors {
+        let is_interior = |row: usize| row < self.separators_start;
         let first = rows.start;
         let mut own = ClassFactors {
             first,

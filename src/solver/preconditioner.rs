@@ -14,7 +14,7 @@ pub enum PreconditionerChoice {
     /// z = D⁻¹ r: cheap, parallel, many iterations.
     Jacobi,
     /// z = (LU)⁻¹ r with L, U on the matrix's own pattern: 3–4× fewer iterations; the factorisation and
-    /// the triangular sweeps of each block are sequential, the blocks run in parallel.
+    /// the triangular sweeps of each strip are sequential, the strips run in parallel.
     #[default]
     Ilu0,
 }
@@ -28,17 +28,16 @@ pub enum Preconditioner {
 impl Preconditioner {
     /// The preconditioner of the matrix in its own order (ILU(0) in one piece).
     pub fn new(choice: PreconditionerChoice, matrix: &SparseMatrix) -> Self {
-        Self::with_classes(choice, matrix, &vec![0; matrix.rows()], 1, 1)
+        Self::with_strips(choice, matrix, &vec![0; matrix.rows()], 1)
     }
 
-    /// ILU(0) with the rows renumbered by class (`block_ilu::class_of`): classes below
-    /// `interior_classes` are strip interiors, the rest separators. Jacobi ignores the classes.
-    pub fn with_classes(
+    /// ILU(0) with the rows renumbered by class, as `block_ilu::class_of` numbers them for `strips`
+    /// strips (interiors, then separators). Jacobi ignores the classes.
+    pub fn with_strips(
         choice: PreconditionerChoice,
         matrix: &SparseMatrix,
         class_of_row: &[u32],
-        interior_classes: usize,
-        class_count: usize,
+        strips: usize,
     ) -> Self {
         match choice {
             PreconditionerChoice::Jacobi => Self::Jacobi(
@@ -48,12 +47,9 @@ impl Preconditioner {
                     .map(|&d| if d != 0.0 { 1.0 / d } else { 1.0 })
                     .collect(),
             ),
-            PreconditionerChoice::Ilu0 => Self::Ilu0(SeparatedIncompleteLu::factor(
-                matrix,
-                class_of_row,
-                interior_classes,
-                class_count,
-            )),
+            PreconditionerChoice::Ilu0 => {
+                Self::Ilu0(SeparatedIncompleteLu::factor(matrix, class_of_row, strips))
+            }
         }
     }
 

@@ -156,9 +156,9 @@ def test_force_history_does_not_depend_on_the_communication_step(make_slave):
                 continue  # a mean over the communication step: 1 ms against 5 ms by definition
             if name == "added_mass":
                 # Estimated at each communication step's end by a pressure solve warm-started from the
-                # previous estimate (1 ms or 5 ms earlier): equal to the solver's tolerance (ppe_tolerance,
-                # 1e-5, times the conditioning), not to the bit.
-                assert abs(x - y) <= 1e-4 * max(abs(x), 1.0), (t, name, x, y)
+                # previous estimate (1 ms or 5 ms earlier): equal to the solver's tolerance, not to the bit
+                # (measured at ppe_tolerance 1e-5: 5e-9 relative).
+                assert abs(x - y) <= 1e-5 * max(abs(x), 1.0), (t, name, x, y)
                 continue
             assert abs(x - y) <= 1e-10 * max(abs(x), 1.0), (t, name, x, y)
     # The substeps of five 1 ms steps add up to those of one 5 ms step.
