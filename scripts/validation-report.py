@@ -80,8 +80,11 @@ def main():
                 f"{m.get('right_wall_force_error', float('nan')):+.2e} | "
                 f"{max(still['series']['max_speed']) / math.sqrt(G * DEPTH):.2e}", ""]
 
-    slosh = load("sloshing_dx10")
-    if slosh and "potential_energy" in slosh["series"]:
+    rows = []
+    for name, gamma in [("sloshing_dx10", "0"), ("sloshing_gamma_dx10", "0.02")]:
+        slosh = load(name)
+        if not (slosh and "potential_energy" in slosh["series"]):
+            continue
         s = slosh["series"]
         energy = [k + p for k, p in zip(s["kinetic_energy"], s["potential_energy"])]
         cells = []
@@ -91,11 +94,15 @@ def main():
                 cells.append(f"{energy[k] - energy[0]:+.1f}")
             else:
                 cells.append("—")
+        rows.append(f"{gamma} | {cost(slosh)} | {max(s['kinetic_energy']):.1f} | {' / '.join(cells)}")
+    if rows:
         out += ["## Sloshing tank (scenes/sloshing.toml): energy the numerics create", "",
                 "No body, no work done on the fluid: its mechanical energy (kinetic + potential) can only fall. "
-                "The 0.3 m × 0.1 m block holds about 15 J/m of potential energy above the level it settles to.", "",
-                COST_HEADER + " | peak kinetic energy [J/m] | energy change at 1 s / 2 s / 3 s [J/m]",
-                "--- | " * 8 + "---", f"{cost(slosh)} | {max(s['kinetic_energy']):.1f} | {' / '.join(cells)}", ""]
+                "The 0.3 m × 0.1 m block holds about 15 J/m of potential energy above the level it settles to. "
+                "γ is `numerics.density_invariance`: with γ = 0 the particles' volume drifts and the water's "
+                "centre of mass rises.", "",
+                "γ | " + COST_HEADER + " | peak kinetic energy [J/m] | energy change at 1 s / 2 s / 3 s [J/m]",
+                "--- | " * 9 + "---", *rows, ""]
 
     rows = []
     for dx in ["10", "5", "2.5"]:
@@ -179,24 +186,27 @@ def main():
                 "density | " + COST_HEADER + " | t reached [s] | max penetration [m] | submerged (> D) | max run-up [m] | max wall load [N/m] | stopped",
                 "--- | " * 13 + "---", *rows, ""]
 
-    rows = []
-    for rho, exact in [(250, 448.5), (500, 455.5), (750, 462.7)]:
-        run = load(f"settle_rho{rho}_dx10")
-        if not run:
-            continue
-        s = run["series"]
-        t_end = s["t"][-1]
-        window = [k for k, t in enumerate(s["t"]) if t >= t_end - 1.0]
-        mean_right = sum(s["wall_right_force"][k] for k in window) / len(window)
-        # The README shows these side by side, one column per density.
-        for plot in ["penetration", "runup", "wall_loads"]:
-            source = os.path.join(run["folder"], f"{plot}.png")
-            if os.path.exists(source):
-                shutil.copy(source, os.path.join(IMAGES, f"drop_rho{rho}_{plot}.png"))
-        rows.append(f"{rho} | {cost(run)} | {t_end:.2f} | {mean_right:.1f} | {exact} | {(mean_right - exact) / exact:+.2%}")
-    if rows:
-        out += ["## Wall load after the waves (mean right-wall load over the last second of a 3 s run)", "",
-                "density | " + COST_HEADER + " | t reached [s] | mean load [N/m] | ρg(d + Δd)²/2 [N/m] | error", "--- | " * 12 + "---", *rows, ""]
+    for prefix, title, plots in [
+            ("settle", "", True),
+            ("settle_gamma", " with `numerics.density_invariance` = 0.02 (the volume held)", False)]:
+        rows = []
+        for rho, exact in [(250, 448.5), (500, 455.5), (750, 462.7)]:
+            run = load(f"{prefix}_rho{rho}_dx10")
+            if not run:
+                continue
+            s = run["series"]
+            t_end = s["t"][-1]
+            window = [k for k, t in enumerate(s["t"]) if t >= t_end - 1.0]
+            mean_right = sum(s["wall_right_force"][k] for k in window) / len(window)
+            # The README shows these side by side, one column per density.
+            for plot in ["penetration", "runup", "wall_loads"] if plots else []:
+                source = os.path.join(run["folder"], f"{plot}.png")
+                if os.path.exists(source):
+                    shutil.copy(source, os.path.join(IMAGES, f"drop_rho{rho}_{plot}.png"))
+            rows.append(f"{rho} | {cost(run)} | {t_end:.2f} | {mean_right:.1f} | {exact} | {(mean_right - exact) / exact:+.2%}")
+        if rows:
+            out += [f"## Wall load after the waves (mean right-wall load over the last second of a 3 s run){title}", "",
+                    "density | " + COST_HEADER + " | t reached [s] | mean load [N/m] | ρg(d + Δd)²/2 [N/m] | error", "--- | " * 12 + "---", *rows, ""]
 
     with open(os.path.join(DOCS, "validation.md"), "w") as f:
         f.write("\n".join(out) + "\n")

@@ -88,6 +88,9 @@ pub struct Simulation {
     gravity: Vector2<f64>,
     /// Height of the highest fluid at t = 0, for the gravity-wave speed in the time-step limit.
     initial_fluid_height: f64,
+    /// Σⱼ Wᵢⱼ over the initial square lattice, 1/m² (see [`crate::kernel::SmoothingKernel::lattice_sum`]):
+    /// the summation density is ρ₀ Σⱼ Wᵢⱼ / this, exactly ρ₀ inside the lattice at t = 0.
+    lattice_sum: f64,
     state: SimulationState,
     pool: WorkerPool,
     /// Estimate the added mass of a prescribed body at the last sub-step of each `advance_to`.
@@ -146,6 +149,7 @@ impl Simulation {
             .fold(0.0, f64::max)
             + 0.5 * dx;
         let free_body = body.as_ref().is_some_and(|b| b.motion == BodyMotion::Free);
+        let lattice_sum = kernels.smoothing.lattice_sum(dx);
         let n = particles.len();
         let state = SimulationState {
             time: 0.0,
@@ -175,6 +179,7 @@ impl Simulation {
             dx,
             volume: dx * dx,
             initial_fluid_height,
+            lattice_sum,
             state,
             pool,
             added_mass_estimation: false,
@@ -437,6 +442,7 @@ impl Simulation {
 
         // 2. Density, divergence of position, free surface.
         let w0 = kernels.smoothing.value(0.0);
+        let lattice_density = self.lattice_sum;
         let (density, divergence_r): (Vec<f64>, Vec<f64>) = (0..nf)
             .into_par_iter()
             .map(|i| {
@@ -446,12 +452,20 @@ impl Simulation {
                     sum_w += nb.w;
                     div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
                 }
-                (rho0 * volume * sum_w, div_r)
+                (rho0 * sum_w / lattice_density, div_r)
             })
             .unzip();
         let threshold = numerics.free_surface_threshold;
         let free_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold).collect();
         let near_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold + 0.3).collect();
+        // The density-invariant source corrects volume drift where the support is full; near the free surface
+        // the summation density is low because the support is cut, and the source would squeeze the surface
+        // layers together, so it is left out there (density taken as ρ₀).
+        let density: Vec<f64> = density
+            .iter()
+            .zip(&near_surface)
+            .map(|(&rho, &near)| if near { rho0 } else { rho })
+            .collect();
         // A free-surface particle lies about dx/2 inside the surface: its pressure is what last step's
         // gradient gives over that distance along the outward normal n = −Σⱼ Vⱼ∇Wᵢⱼ/|…| (zero in a splash).
         let half_dx = 0.5 * self.dx;

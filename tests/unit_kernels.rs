@@ -175,3 +175,33 @@ fn lattice_sums_of_the_quartic_spline_approach_the_moments() {
         "lattice Σ x⊗∇W V = {first:?}"
     );
 }
+
+#[test]
+fn smoothing_kernels_lattice_sum_is_the_brute_force_sum_and_not_exactly_the_integral() {
+    use plunge::kernel::{KernelChoice, SmoothingKernel};
+    for (choice, h_over_dx) in [
+        (KernelChoice::QuarticSpline, 1.3),
+        (KernelChoice::WendlandC2, 1.3),
+        (KernelChoice::QuarticSpline, 1.0),
+    ] {
+        let dx = 0.005;
+        let kernel = SmoothingKernel::new(choice, h_over_dx * dx);
+        let mut brute = 0.0;
+        for i in -20..=20 {
+            for j in -20..=20 {
+                brute += kernel.value(dx * ((i * i + j * j) as f64).sqrt());
+            }
+        }
+        let sum = kernel.lattice_sum(dx);
+        assert!(
+            ((sum - brute) / brute).abs() < 1e-14,
+            "{choice:?}: {sum} against {brute}"
+        );
+        // The lattice quadrature of ∫W = 1 is close but not exact (1.0002 for the quartic spline, 1.0105 for
+        // Wendland C2 at h = 1.3 dx): the density source must be measured against this sum, or it would
+        // push a lattice at rest.
+        let mass = sum * dx * dx;
+        assert!((mass - 1.0).abs() < 2e-2, "{choice:?}: Σ W V = {mass}");
+        assert!((mass - 1.0).abs() > 1e-9, "{choice:?}: Σ W V = {mass}");
+    }
+}

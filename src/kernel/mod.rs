@@ -90,6 +90,21 @@ impl SmoothingKernel {
             Self::WendlandC2(k) => k.support_radius(),
         }
     }
+
+    /// Σⱼ W(|xⱼ|) over the points xⱼ = (a, b) dx of a square lattice (the origin included): what the
+    /// summation density Σⱼ Vⱼ Wᵢⱼ of a particle inside the initial lattice gives, divided by V = dx². It
+    /// differs from 1/dx² by the sum's quadrature error (2e-4 relative for the quartic spline at h = 1.3 dx),
+    /// so a density source measured against ρ₀ alone would compress a lattice at rest.
+    pub fn lattice_sum(&self, dx: f64) -> f64 {
+        let reach = (self.support_radius() / dx).ceil() as i64;
+        let mut sum = 0.0;
+        for a in -reach..=reach {
+            for b in -reach..=reach {
+                sum += self.value(dx * ((a * a + b * b) as f64).sqrt());
+            }
+        }
+        sum
+    }
 }
 
 impl KernelPair {

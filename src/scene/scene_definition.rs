@@ -122,7 +122,12 @@ pub struct Numerics {
     /// Iteration cap of the pressure solve; reaching it is an error (default 2000).
     pub ppe_max_iterations: usize,
     /// Weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence
-    /// source; 0 uses the divergence alone (default 0).
+    /// source, applied where the kernel support is full (∇·r ≥ free_surface_threshold + 0.3); 0 uses the
+    /// divergence alone (default 0). The divergence source alone lets the particles' volume drift: after the
+    /// density-500 drop at dx 10 mm the water had expanded by 4 % in 3 s and the settled wall load was 8 %
+    /// above hydrostatics, and the sloshing tank gains 4.7 J/m of potential energy in 3 s the same way; γ =
+    /// 0.02 holds the volume (wall load +1.2 %, sloshing energy falls by 1.7 J/m) but moves the dam-break
+    /// front further ahead of the experiments (the README's validation summary), so it is not yet the default.
     pub density_invariance: f64,
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
     /// many steps and reuses them in between; 1 solves them every step (default 4).

@@ -32,7 +32,8 @@ pub struct PoissonInputs<'a> {
     pub dirichlet: &'a [bool],
     /// ∇·u* of each fluid particle.
     pub divergence: &'a [f64],
-    /// Summation density of each fluid particle.
+    /// Summation density of each fluid particle, scaled so that the initial lattice gives ρ₀ (and set to ρ₀
+    /// where the density-invariant source is not wanted).
     pub density: &'a [f64],
     pub rest_density: f64,
     /// Particle volume V = dx².
