@@ -413,6 +413,22 @@ impl Simulation {
         Ok(report)
     }
 
+    /// One sub-step of length `dt` outside the sync grid (for a caller that picks its own steps, as
+    /// `plunge run` does with [`Self::stable_dt`]). On error the state is what it was before the call.
+    pub fn advance_by(&mut self, dt: f64) -> Result<(), SimulationError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SimulationError::InvalidInput(format!(
+                "cannot take a step of {dt} s"
+            )));
+        }
+        let backup = self.state.clone();
+        let result = self.step(dt);
+        if result.is_err() {
+            self.state = backup;
+        }
+        result
+    }
+
     /// One projection step of length `dt`.
     pub fn step(&mut self, dt: f64) -> Result<(), SimulationError> {
         let pool = self.pool.handle();

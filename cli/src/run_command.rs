@@ -136,19 +136,82 @@ pub fn run(args: RunArgs) -> ExitCode {
     let mut pvd = Vec::new();
     let mut pictures = picture_times.iter().peekable();
     let mut error = None;
-    for (k, &t) in times.iter().enumerate() {
-        if let Err(e) = sim.advance_to(t) {
-            error = Some(e.to_string());
-            break;
+    // Unless `run.step_to_outputs` asks for it, the solver takes its own stable steps and does not land on
+    // output times: landing on every 1 ms cut the steps to n equal ones per interval, up to a third shorter
+    // than stable (318 against 245 steps for the Greenhow & Lin entry at dx = 5 mm). Each output row is then
+    // interpolated between the two states around its time; snapshots and pictures are of the state at the
+    // end of the step that reached their time.
+    let land_on_outputs = scene.run.step_to_outputs;
+    let initial = sim.observables();
+    series.push(&initial);
+    if snapshots {
+        let file = "particles_000000.vtu".to_string();
+        if let Err(e) = vtk_writer::write_vtu(&sim, &snapshot_dir.join(&file)) {
+            eprintln!("warning: {e}");
         }
-        series.push(&sim.observables());
-        if snapshots && (k % snapshot_every == 0 || k + 1 == times.len()) {
-            let file = format!("particles_{k:06}.vtu");
+        pvd.push((initial.t, file));
+    }
+    while plots && pictures.peek().is_some_and(|&&tp| tp <= 1e-12) {
+        let tp = pictures.next().copied().unwrap_or(0.0);
+        let path = args.out.join(format!("picture_t{:.3}.png", tp));
+        if let Err(e) = particle_picture::render(&sim, &path, hydrostatic_max) {
+            eprintln!("warning: picture: {e}");
+        }
+    }
+    let mut k = 1; // the next output time to write (times[0] = 0 is the initial row)
+    let mut written = 1; // outputs before this one have had their snapshot decided
+    while k < times.len() {
+        let t = if land_on_outputs {
+            if let Err(e) = sim.advance_to(times[k]) {
+                error = Some(e.to_string());
+                break;
+            }
+            series.push(&sim.observables());
+            k += 1;
+            times[k - 1]
+        } else {
+            let now = sim.time();
+            let remaining = t_end - now;
+            if remaining <= 1e-12 * t_end.max(1.0) {
+                // At the end to rounding: the outputs left are of this state.
+                let o = sim.observables();
+                while k < times.len() {
+                    series.push_between(&o, &o, times[k]);
+                    k += 1;
+                }
+                break;
+            }
+            let stable = sim.stable_dt();
+            // The last steps split what is left into one or two equal steps, so that none is tiny.
+            let dt = if remaining <= stable * (1.0 + 1e-9) {
+                remaining
+            } else if remaining < 2.0 * stable {
+                0.5 * remaining
+            } else {
+                stable
+            };
+            let t = if dt == remaining { t_end } else { now + dt };
+            let before = (t >= times[k] - 1e-12).then(|| sim.observables());
+            if let Err(e) = sim.advance_by(dt) {
+                error = Some(e.to_string());
+                break;
+            }
+            let Some(before) = before else { continue };
+            let after = sim.observables();
+            while k < times.len() && times[k] <= t + 1e-12 {
+                series.push_between(&before, &after, times[k]);
+                k += 1;
+            }
+            t
+        };
+        if snapshots && ((written..k).any(|i| i % snapshot_every == 0) || k == times.len()) {
+            let file = format!("particles_{:06}.vtu", k - 1);
             if let Err(e) = vtk_writer::write_vtu(&sim, &snapshot_dir.join(&file)) {
                 eprintln!("warning: {e}");
             }
-            pvd.push((t, file));
+            pvd.push((sim.time(), file));
         }
+        written = k;
         while plots && pictures.peek().is_some_and(|&&tp| tp <= t + 1e-12) {
             let tp = pictures.next().copied().unwrap_or(t);
             let path = args.out.join(format!("picture_t{:.3}.png", tp));

@@ -56,6 +56,40 @@ impl TimeSeries {
     }
 
     pub fn push(&mut self, o: &Observables) {
+        let row = Self::row(o);
+        self.rows.push(row);
+    }
+
+    /// Pushes the row at time `t` between two states a step apart, `before` (at t_a ≤ t) and `after` (at
+    /// t_b ≥ t): each column linearly interpolated, except `dt` and `ppe_iterations`, which describe the
+    /// step that crossed t and are taken from `after`. A step of the solver does not land on output times.
+    pub fn push_between(&mut self, before: &Observables, after: &Observables, t: f64) {
+        let (a, b) = (Self::row(before), Self::row(after));
+        let span = after.t - before.t;
+        let s = if span > 0.0 {
+            (t - before.t) / span
+        } else {
+            1.0
+        };
+        let step_columns = ["dt", "ppe_iterations"];
+        let row = self
+            .columns
+            .iter()
+            .zip(a.iter().zip(&b))
+            .map(|(name, (&va, &vb))| {
+                if *name == "t" {
+                    t
+                } else if step_columns.contains(name) || s == 1.0 {
+                    vb
+                } else {
+                    va + (vb - va) * s
+                }
+            })
+            .collect();
+        self.rows.push(row);
+    }
+
+    fn row(o: &Observables) -> Vec<f64> {
         let mut row = vec![
             o.t,
             o.wall_left_force,
@@ -90,7 +124,7 @@ impl TimeSeries {
                 b.added_mass,
             ]);
         }
-        self.rows.push(row);
+        row
     }
 
     /// The values of one column.

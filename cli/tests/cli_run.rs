@@ -76,6 +76,82 @@ fn timeseries_bytes_are_identical_for_one_and_two_threads() {
     }
 }
 
+/// The rows of a run's timeseries.csv as text, keyed by their `t` field.
+fn rows_by_time(dir: &Path) -> (usize, std::collections::BTreeMap<String, String>) {
+    let text = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    let map = rows
+        .iter()
+        .map(|r| (r.split(',').next().unwrap().to_string(), r.to_string()))
+        .collect();
+    (rows.len(), map)
+}
+
+fn steps_of(dir: &Path) -> u64 {
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    s["steps"].as_u64().unwrap()
+}
+
+#[test]
+fn the_output_interval_does_not_change_the_solution_unless_steps_land_on_outputs() {
+    // The solver's own steps: rows at the times two output intervals share are the same bytes, and so is
+    // the step count. Landing on every output (`run.step_to_outputs`, what an FMU stepped at that interval
+    // does) takes more, shorter steps.
+    let scene = "scenes/greenhow_lin_rho500.toml";
+    let base = [
+        "--set",
+        "numerics.dx=0.02",
+        "--set",
+        "run.t_end=0.03",
+        "--no-plots",
+        "--no-snapshots",
+    ];
+    let run = |name: &str, extra: &[&str]| {
+        let dir = scratch(name);
+        let mut args = base.to_vec();
+        args.extend(extra);
+        let out = run_scene(scene, &dir, &args, "2");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir
+    };
+    let fine = run("interval-fine", &["--set", "run.output_interval=0.0005"]);
+    let coarse = run("interval-coarse", &["--set", "run.output_interval=0.003"]);
+    let landing = run(
+        "interval-landing",
+        &[
+            "--set",
+            "run.output_interval=0.0005",
+            "--set",
+            "run.step_to_outputs=true",
+        ],
+    );
+    let (fine_count, fine_rows) = rows_by_time(&fine);
+    let (coarse_count, coarse_rows) = rows_by_time(&coarse);
+    assert_eq!(fine_count, 61);
+    assert_eq!(coarse_count, 11);
+    assert_eq!(steps_of(&fine), steps_of(&coarse));
+    let mut shared = 0;
+    for (t, row) in &coarse_rows {
+        if let Some(other) = fine_rows.get(t) {
+            // dt and ppe_iterations are those of the step that reached the row's time, the same step.
+            assert_eq!(row, other, "rows at t = {t} differ");
+            shared += 1;
+        }
+    }
+    assert!(shared >= 10, "only {shared} shared output times");
+    assert!(
+        steps_of(&landing) > steps_of(&fine),
+        "landing on every 0.5 ms took {} steps, free stepping {}",
+        steps_of(&landing),
+        steps_of(&fine)
+    );
+}
+
 #[test]
 fn a_run_writes_timeseries_summary_snapshots_and_plots() {
     let out = scratch("outputs");

@@ -513,7 +513,10 @@ def monolithic_run(density: float, dx: float, t_end: float, out: Path, plunge: P
     command = [str(plunge), "run", str(scene), "--out", str(out), "--no-plots", "--no-snapshots",
                "--set", f"body.density={density!r}", "--set", f"numerics.dx={dx!r}",
                "--set", f"run.t_end={t_end!r}", "--set", "run.output_interval=0.001",
-               "--set", "run.picture_times=[]", "--set", f"numerics.threads={threads}"]
+               "--set", "run.picture_times=[]", "--set", f"numerics.threads={threads}",
+               # Sub-steps landing on every 1 ms, as the FMU's do at a 1 ms communication step: the
+               # difference to a coupled run is then the coupling's alone.
+               "--set", "run.step_to_outputs=true"]
     for extra in extra_sets:
         command += ["--set", extra]
     subprocess.run(command, check=True, capture_output=True, text=True)

@@ -236,6 +236,11 @@ pub struct Run {
     pub plots: bool,
     /// Reference data file (CSV) for the penetration plot and metric, relative to the scene file.
     pub reference_penetration: Option<String>,
+    /// `plunge run` lands a sub-step on every output time (and on every `numerics.sync_interval`), as an
+    /// FMU stepped at the output interval does, and its rows then equal that FMU's outputs bit for bit.
+    /// By default (false) the solver takes its own stable steps and each row is interpolated between the
+    /// two states around its time: up to a third fewer steps where Δt is near the output interval.
+    pub step_to_outputs: bool,
 }
 
 impl Default for Run {
@@ -247,6 +252,7 @@ impl Default for Run {
             picture_times: Vec::new(),
             plots: true,
             reference_penetration: None,
+            step_to_outputs: false,
         }
     }
 }

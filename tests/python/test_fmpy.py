@@ -39,6 +39,8 @@ def plunge_run(tmp_path, entry, dx, t_end, interval):
             "--set", f"run.t_end={t_end!r}",
             "--set", f"run.output_interval={interval!r}",
             "--set", "run.picture_times=[]",
+            # Land on every output time, as the FMU does on every communication point.
+            "--set", "run.step_to_outputs=true",
         ],
         cwd=ROOT, check=True, capture_output=True,
     )
