@@ -237,9 +237,10 @@ pub struct Run {
     /// Reference data file (CSV) for the penetration plot and metric, relative to the scene file.
     pub reference_penetration: Option<String>,
     /// `plunge run` lands a sub-step on every output time (and on every `numerics.sync_interval`), as an
-    /// FMU stepped at the output interval does, and its rows then agree with that FMU's outputs (to 1e-6 of the peak force in the test).
-    /// By default (false) the solver takes its own stable steps and each row is interpolated between the
-    /// two states around its time: up to a third fewer steps where Δt is near the output interval.
+    /// FMU stepped at the output interval does, and its rows then agree with that FMU's outputs (to 1e-6
+    /// of the peak force in the test). By default (false) the solver takes its own stable steps and each
+    /// row is interpolated between the two states around its time: up to a third fewer steps where Δt is
+    /// near the output interval.
     pub step_to_outputs: bool,
 }
 
