@@ -458,7 +458,9 @@ impl Simulation {
 
         // 2. Density, divergence of position, free surface.
         let w0 = kernels.smoothing.value(0.0);
-        let lattice_density = self.lattice_sum;
+        let lattice_sum = self.lattice_sum;
+        let threshold = numerics.free_surface_threshold;
+        let near_threshold = threshold + 0.3;
         let (density, divergence_r): (Vec<f64>, Vec<f64>) = (0..nf)
             .into_par_iter()
             .map(|i| {
@@ -468,20 +470,19 @@ impl Simulation {
                     sum_w += nb.w;
                     div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
                 }
-                (rho0 * sum_w / lattice_density, div_r)
+                // The density-invariant source corrects volume drift where the support is full; near the
+                // free surface the summation density is low because the support is cut, and the source
+                // would squeeze the surface layers together, so it is left out there (density taken as ρ₀).
+                let rho = if div_r < near_threshold {
+                    rho0
+                } else {
+                    rho0 * sum_w / lattice_sum
+                };
+                (rho, div_r)
             })
             .unzip();
-        let threshold = numerics.free_surface_threshold;
         let free_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold).collect();
-        let near_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold + 0.3).collect();
-        // The density-invariant source corrects volume drift where the support is full; near the free surface
-        // the summation density is low because the support is cut, and the source would squeeze the surface
-        // layers together, so it is left out there (density taken as ρ₀).
-        let density: Vec<f64> = density
-            .iter()
-            .zip(&near_surface)
-            .map(|(&rho, &near)| if near { rho0 } else { rho })
-            .collect();
+        let near_surface: Vec<bool> = divergence_r.iter().map(|&d| d < near_threshold).collect();
         // A free-surface particle lies about dx/2 inside the surface: its pressure is what last step's
         // gradient gives over that distance along the outward normal n = −Σⱼ Vⱼ∇Wᵢⱼ/|…| (zero in a splash).
         let half_dx = 0.5 * self.dx;

@@ -233,10 +233,9 @@ fn the_three_reference_drops_tell_the_reference_story() {
     // The run-up of the waves the entry makes (they reach the walls about 0.3 s after contact): later
     // maxima come from sloshing, which the scheme still feeds with energy (scenes/sloshing.toml: its
     // mechanical energy rises by 4.7 J in 3 s, on waves that hold about 15 J, most of it from the
-    // particles' volume drifting; `numerics.density_invariance` = 0.02 stops that, but with it the first
-    // waves of 250 and 500 come within the 5 mm the run-up resolves at this spacing, 0.358 m against
-    // 0.331 m, the 250 cylinder's re-entry wave arriving before 0.92 s), so they do not carry the entry's
-    // story.
+    // particles' volume drifting; `numerics.density_invariance` = 0.02 stops that, but with it the 250
+    // cylinder's re-entry wave reaches the wall before 0.92 s and runs higher, 0.358 m, than the 500's
+    // first wave, 0.331 m), so they do not carry the entry's story.
     assert!(
         heavy.first_wave_runup > medium.first_wave_runup
             && medium.first_wave_runup > light.first_wave_runup,

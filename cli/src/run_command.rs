@@ -142,22 +142,34 @@ pub fn run(args: RunArgs) -> ExitCode {
     // interpolated between the two states around its time; snapshots and pictures are of the state at the
     // end of the step that reached their time.
     let land_on_outputs = scene.run.step_to_outputs;
-    let initial = sim.observables();
-    series.push(&initial);
-    if snapshots {
-        let file = "particles_000000.vtu".to_string();
-        if let Err(e) = vtk_writer::write_vtu(&sim, &snapshot_dir.join(&file)) {
+    let snapshot = |sim: &Simulation, index: usize, pvd: &mut Vec<(f64, String)>| {
+        let file = format!("particles_{index:06}.vtu");
+        if let Err(e) = vtk_writer::write_vtu(sim, &snapshot_dir.join(&file)) {
             eprintln!("warning: {e}");
         }
-        pvd.push((initial.t, file));
+        pvd.push((sim.time(), file));
+    };
+    // Renders the pictures whose times are at or before `t`, from the present state.
+    let render_pictures =
+        |sim: &Simulation,
+         t: f64,
+         pictures: &mut std::iter::Peekable<std::slice::Iter<'_, f64>>| {
+            while plots && pictures.peek().is_some_and(|&&tp| tp <= t + 1e-12) {
+                let tp = pictures.next().copied().unwrap_or(t);
+                let path = args.out.join(format!("picture_t{:.3}.png", tp));
+                if let Err(e) = particle_picture::render(sim, &path, hydrostatic_max) {
+                    eprintln!("warning: picture: {e}");
+                }
+            }
+        };
+    // The observables of the present state, once computed (a step that ends on an output is the state
+    // before the next one that does).
+    let mut present = Some(sim.observables());
+    series.push(present.as_ref().expect("just computed"));
+    if snapshots {
+        snapshot(&sim, 0, &mut pvd);
     }
-    while plots && pictures.peek().is_some_and(|&&tp| tp <= 1e-12) {
-        let tp = pictures.next().copied().unwrap_or(0.0);
-        let path = args.out.join(format!("picture_t{:.3}.png", tp));
-        if let Err(e) = particle_picture::render(&sim, &path, hydrostatic_max) {
-            eprintln!("warning: picture: {e}");
-        }
-    }
+    render_pictures(&sim, 0.0, &mut pictures);
     let mut k = 1; // the next output time to write (times[0] = 0 is the initial row)
     let mut written = 1; // outputs before this one have had their snapshot decided
     while k < times.len() {
@@ -174,7 +186,7 @@ pub fn run(args: RunArgs) -> ExitCode {
             let remaining = t_end - now;
             if remaining <= 1e-12 * t_end.max(1.0) {
                 // At the end to rounding: the outputs left are of this state.
-                let o = sim.observables();
+                let o = present.take().unwrap_or_else(|| sim.observables());
                 while k < times.len() {
                     series.push_between(&o, &o, times[k]);
                     k += 1;
@@ -191,34 +203,27 @@ pub fn run(args: RunArgs) -> ExitCode {
                 stable
             };
             let t = if dt == remaining { t_end } else { now + dt };
-            let before = (t >= times[k] - 1e-12).then(|| sim.observables());
+            let before = (t >= times[k] - 1e-12)
+                .then(|| present.take().unwrap_or_else(|| sim.observables()));
             if let Err(e) = sim.advance_by(dt) {
                 error = Some(e.to_string());
                 break;
             }
+            present = None;
             let Some(before) = before else { continue };
             let after = sim.observables();
             while k < times.len() && times[k] <= t + 1e-12 {
                 series.push_between(&before, &after, times[k]);
                 k += 1;
             }
+            present = Some(after);
             t
         };
         if snapshots && ((written..k).any(|i| i % snapshot_every == 0) || k == times.len()) {
-            let file = format!("particles_{:06}.vtu", k - 1);
-            if let Err(e) = vtk_writer::write_vtu(&sim, &snapshot_dir.join(&file)) {
-                eprintln!("warning: {e}");
-            }
-            pvd.push((sim.time(), file));
+            snapshot(&sim, k - 1, &mut pvd);
         }
         written = k;
-        while plots && pictures.peek().is_some_and(|&&tp| tp <= t + 1e-12) {
-            let tp = pictures.next().copied().unwrap_or(t);
-            let path = args.out.join(format!("picture_t{:.3}.png", tp));
-            if let Err(e) = particle_picture::render(&sim, &path, hydrostatic_max) {
-                eprintln!("warning: picture: {e}");
-            }
-        }
+        render_pictures(&sim, t, &mut pictures);
         progress.set_position(((t / t_end.max(1e-12)) * 1000.0) as u64);
         progress.set_message(format!(
             "t = {t:.3}/{t_end:.3} s, {} steps",
