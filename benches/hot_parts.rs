@@ -12,7 +12,7 @@ use plunge::solver::bicgstab;
 use plunge::solver::neighbour_search::{build_neighbour_lists, CellGrid};
 use plunge::solver::preconditioner::Preconditioner;
 use plunge::solver::preconditioner::PreconditionerChoice;
-use plunge::solver::pressure_poisson::{assemble, PoissonInputs};
+use plunge::step::pressure::assembly::{assemble, PoissonInputs};
 use plunge::{Scene, Simulation};
 use std::hint::black_box;
 

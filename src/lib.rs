@@ -18,6 +18,7 @@ pub mod rigid_body;
 pub mod scene;
 pub mod simulation;
 pub mod solver;
+pub mod step;
 pub mod sync_grid;
 pub mod worker_pool;
 

@@ -6,37 +6,24 @@ use crate::kernel::KernelPair;
 use crate::particles::{ParticleKind, Particles, WallSide};
 use crate::rigid_body::{PrescribedKinematics, RigidBody};
 use crate::scene::{BodyMotion, Scene};
-use crate::solver::bicgstab;
-use crate::solver::block_ilu;
 use crate::solver::neighbour_search::{build_neighbour_lists, CellGrid, NeighbourLists};
-use crate::solver::parallel::ordered_sum;
-use crate::solver::preconditioner::Preconditioner;
-use crate::solver::pressure_gradient::pressure_gradient;
-use crate::solver::pressure_poisson::{assemble, PoissonInputs, NOT_AN_UNKNOWN};
-use crate::solver::shifting::{shift_displacements, ShiftParameters};
+use crate::step::body::{advance_body, check_inside, place_body_particles};
+use crate::step::correction::{correct_velocities, move_particles, pressure_gradient};
+use crate::step::divergence::velocity_divergence;
+use crate::step::free_surface::{detect_free_surface, surface_pressure};
+use crate::step::neighbours::find_neighbours;
+use crate::step::prediction::{predict_velocities, Repulsion};
+use crate::step::pressure::{solve_pressure, PressureInputs};
+use crate::step::safety::{push_out_of_body, reflect_at_walls};
+use crate::step::shifting::{shift_displacements, ShiftParameters};
+use crate::step::{Pass, PassTimings, StepContext};
 use crate::sync_grid::SyncGrid;
 use crate::worker_pool::WorkerPool;
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
-/// Hydrodynamic load on the body per metre of span: fluid on body, gravity excluded.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct BodyLoad {
-    /// −∮ p n dΓ, N/m.
-    pub pressure: Vector2<f64>,
-    /// Viscous part (pairwise viscous forces of the fluid on the body particles), N/m.
-    pub viscous: Vector2<f64>,
-    /// Torque about the centre, N·m/m, counter-clockwise.
-    pub torque: f64,
-}
-
-impl BodyLoad {
-    pub fn total(&self) -> Vector2<f64> {
-        self.pressure + self.viscous
-    }
-}
+pub use crate::step::pressure::body_load::BodyLoad;
 
 /// Everything that evolves: saving it and restoring it reproduces a run bit for bit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -97,6 +84,8 @@ pub struct Simulation {
     added_mass_estimation: bool,
     /// Set during the sub-step that should estimate it.
     estimate_added_mass_now: bool,
+    /// Wall time per pass (a measurement beside the state, never part of it).
+    timings: PassTimings,
 }
 
 impl Simulation {
@@ -184,6 +173,7 @@ impl Simulation {
             pool,
             added_mass_estimation: false,
             estimate_added_mass_now: false,
+            timings: PassTimings::default(),
         })
     }
 
@@ -286,12 +276,7 @@ impl Simulation {
         body.center = position;
         body.velocity = velocity;
         body.acceleration = acceleration;
-        let start = self.state.particles.body_start;
-        for k in 0..body.offsets.len() {
-            let offset = body.rotated_offset(k);
-            self.state.particles.position[start + k] = body.center + offset;
-            self.state.particles.velocity[start + k] = body.point_velocity(offset);
-        }
+        place_body_particles(body, &mut self.state.particles);
         Ok(())
     }
 
@@ -435,586 +420,189 @@ impl Simulation {
         pool.install(|| self.step_in_pool(dt))
     }
 
+    /// One step: the passes of [`crate::step`] in order, each timed in [`Self::pass_timings`].
     fn step_in_pool(&mut self, dt: f64) -> Result<(), SimulationError> {
-        let rho0 = self.scene.fluid.density;
-        let nu = self.scene.fluid.viscosity;
-        let nu_fluid = nu + self.artificial_viscosity();
-        let volume = self.volume;
-        let g = self.gravity;
-        let h = self.h;
-        let eta_sq = 0.01 * h * h;
-        let numerics = self.scene.numerics.clone();
-        let kernels = &self.kernels;
+        let numerics = &self.scene.numerics;
+        let width = self.scene.basin.width;
+        let ctx = StepContext {
+            kernels: &self.kernels,
+            numerics,
+            rest_density: self.scene.fluid.density,
+            viscosity: self.scene.fluid.viscosity,
+            fluid_viscosity: self.scene.fluid.viscosity + self.artificial_viscosity(),
+            gravity: self.gravity,
+            dx: self.dx,
+            h: self.h,
+            volume: self.volume,
+            eta_squared: 0.01 * self.h * self.h,
+            dt,
+            time: self.state.time,
+        };
+        let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx);
+        let shift = self.shift_parameters(dt);
+        let timings = &mut self.timings;
         let st = &mut self.state;
-        let nf = st.particles.fluid_count;
-        let n = st.particles.len();
-        let time = st.time;
+        let p = &st.particles;
+        let (nf, body_start) = (p.fluid_count, p.body_start);
+        let positions = p.position.clone();
 
-        // 1. Neighbours.
-        let positions = st.particles.position.clone();
-        let grid = CellGrid::build(&positions, kernels.search_radius());
-        let fluid_nl = build_neighbour_lists(&grid, &positions, 0..nf, |_| true, kernels);
-        let boundary_nl = build_neighbour_lists(&grid, &positions, nf..n, |j| j < nf, kernels);
-
-        // 2. Density, divergence of position, free surface.
-        let w0 = kernels.smoothing.value(0.0);
-        let lattice_sum = self.lattice_sum;
-        let threshold = numerics.free_surface_threshold;
-        let near_threshold = threshold + 0.3;
-        let (density, divergence_r): (Vec<f64>, Vec<f64>) = (0..nf)
-            .into_par_iter()
-            .map(|i| {
-                let mut sum_w = w0;
-                let mut div_r = 0.0;
-                for nb in fluid_nl.of(i) {
-                    sum_w += nb.w;
-                    div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
-                }
-                // The density-invariant source corrects volume drift where the support is full; near the
-                // free surface the summation density is low because the support is cut, and the source
-                // would squeeze the surface layers together, so it is left out there (density taken as ρ₀).
-                let rho = if div_r < near_threshold {
-                    rho0
-                } else {
-                    rho0 * sum_w / lattice_sum
-                };
-                (rho, div_r)
-            })
-            .unzip();
-        let free_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold).collect();
-        let near_surface: Vec<bool> = divergence_r.iter().map(|&d| d < near_threshold).collect();
-        // A free-surface particle lies about dx/2 inside the surface: its pressure is what last step's
-        // gradient gives over that distance along the outward normal n = −Σⱼ Vⱼ∇Wᵢⱼ/|…| (zero in a splash).
-        let half_dx = 0.5 * self.dx;
-        let previous_gradient = &st.pressure_gradient;
-        let surface_pressure: Vec<f64> = (0..nf)
-            .into_par_iter()
-            .map(|i| {
-                if !free_surface[i] || !numerics.surface_pressure_offset {
-                    return 0.0;
-                }
-                let mut inward = Vector2::zeros();
-                for nb in fluid_nl.of(i) {
-                    inward += nb.r_ij * (nb.dw * volume);
-                }
-                let norm = inward.norm();
-                if norm == 0.0 {
-                    return 0.0;
-                }
-                let outward = -inward / norm;
-                (-previous_gradient[i].dot(&outward) * half_dx).max(0.0)
-            })
-            .collect();
-
-        // 3. Prediction: u* = u + Δt (g + ν∇²u + repulsion).
-        let velocity = &st.particles.velocity;
-        let body_start = st.particles.body_start;
-        let viscous_on = nu_fluid > 0.0;
-        let repulsion_k = self.scene.free_surface.repulsion_stiffness;
-        let repulsion_r0 = self.scene.free_surface.repulsion_range * self.dx;
-        let zeta = self.scene.free_surface.repulsion_damping;
-        let damping_fluid = zeta * (2.0 * repulsion_k).sqrt();
-        let damping_boundary = zeta * 2.0 * repulsion_k.sqrt();
-        // Per fluid particle: its acceleration, and the parts of it that body particles cause (viscous,
-        // contact), whose reactions load the body.
-        let parts: Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)> = (0..nf)
-            .into_par_iter()
-            .map(|i| {
-                let mut a = g;
-                let mut viscous_body = Vector2::zeros();
-                let mut contact_body = Vector2::zeros();
-                if viscous_on || repulsion_k > 0.0 {
-                    for nb in fluid_nl.of(i) {
-                        let j = nb.j as usize;
-                        if viscous_on {
-                            let r_sq = nb.r_ij.norm_squared();
-                            // Morris, Fox & Zhu (1997): 2ν Vⱼ rᵢⱼ·∇Wᵢⱼ/(rᵢⱼ² + η²) (uᵢ − uⱼ), with
-                            // the numerical ν_a added between fluid particles only.
-                            let pair_nu = if j < nf { nu_fluid } else { nu };
-                            let f = 2.0 * pair_nu * volume * r_sq * nb.dw / (r_sq + eta_sq);
-                            let term = (velocity[i] - velocity[j]) * f;
-                            a += term;
-                            if j >= body_start {
-                                viscous_body += term;
-                            }
-                        }
-                        // The repulsion ½K(r₀ − r)² acts where a free-surface particle is involved; against a
-                        // boundary particle it keeps splashes and sheets (whose pressure is given, not solved)
-                        // from passing through walls and the body.
-                        let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
-                        if repulsion_k > 0.0 && surface_pair {
-                            let r = nb.r_ij.norm();
-                            if r < repulsion_r0 && r > 0.0 {
-                                // Spring K(r₀ − r) and a dashpot −c (uᵢ − uⱼ)·e on the pair's normal
-                                // relative velocity, c = ζ √(2K) against a fluid particle (both move:
-                                // the relative oscillator has ω² = 2K) and ζ 2√K against a boundary one.
-                                let e = nb.r_ij / r;
-                                let c = if j < nf {
-                                    damping_fluid
-                                } else {
-                                    damping_boundary
-                                };
-                                let closing = (velocity[i] - velocity[j]).dot(&e);
-                                let push = e * (repulsion_k * (repulsion_r0 - r) - c * closing);
-                                a += push;
-                                if j >= body_start {
-                                    contact_body += push;
-                                }
-                            }
-                        }
-                    }
-                }
-                (a, viscous_body, contact_body)
-            })
-            .collect();
-        let accelerations: Vec<Vector2<f64>> = parts.iter().map(|p| p.0).collect();
-        let viscous_from_body: Vec<Vector2<f64>> = parts.iter().map(|p| p.1).collect();
-        let contact_from_body: Vec<Vector2<f64>> = parts.iter().map(|p| p.2).collect();
-        let mut predicted: Vec<Vector2<f64>> = Vec::with_capacity(n);
-        predicted.extend((0..nf).map(|i| velocity[i] + accelerations[i] * dt));
-        // Boundary particles take gravity in the prediction too; the Neumann condition then removes
-        // g − a_w, which leaves them at their own velocity (see the module notes of pressure_poisson).
-        predicted.extend((nf..n).map(|w| velocity[w] + g * dt));
-
-        // 4. Divergence of u*.
-        let divergence: Vec<f64> = (0..nf)
-            .into_par_iter()
-            .map(|i| {
-                let mut d = 0.0;
-                for nb in fluid_nl.of(i) {
-                    d += volume * nb.dw * (predicted[nb.j as usize] - predicted[i]).dot(&nb.r_ij);
-                }
-                d
-            })
-            .collect();
-
-        // 5. Pressure Poisson system. A cluster cut off from the free surface keeps its last pressure
-        // (given, not solved), so the system stays non-singular.
-        let mut dirichlet = free_surface.clone();
-        let mut dirichlet_pressure = surface_pressure.clone();
-        let previous_gradient = numerics
-            .laplacian_correction
-            .then_some(st.pressure_gradient.as_slice());
-        let assemble_with = |dirichlet: &[bool], values: &[f64]| {
-            assemble(&PoissonInputs {
-                fluid_count: nf,
-                particle_count: n,
-                fluid_neighbours: &fluid_nl,
-                boundary_neighbours: &boundary_nl,
-                dirichlet,
-                divergence: &divergence,
-                density: &density,
-                rest_density: rho0,
-                volume,
-                eta_squared: eta_sq,
-                dt,
-                density_invariance: numerics.density_invariance,
-                dirichlet_pressure: values,
-                previous_gradient,
-            })
-        };
-        let mut system = assemble_with(&dirichlet, &dirichlet_pressure);
-        let cut_off: Vec<usize> = system
-            .unanchored_particles()
-            .into_iter()
-            .filter(|&p| p < nf)
-            .collect();
-        if !cut_off.is_empty() {
-            for &p in &cut_off {
-                dirichlet[p] = true;
-                dirichlet_pressure[p] = st.particles.pressure[p];
-            }
-            system = assemble_with(&dirichlet, &dirichlet_pressure);
-        }
-        let body = st.body.clone();
-        let motion = body.as_ref().map(|b| b.motion);
-        // The body's acceleration in the first solve: prescribed, zero when fixed, and for a free body the
-        // last step's, which the correction below changes by a little (so the warm start is close).
-        let known_linear = match (&body, motion) {
-            (Some(b), Some(BodyMotion::Prescribed)) => {
-                b.kinematics.map_or(Vector2::zeros(), |k| k.acceleration)
-            }
-            (Some(b), Some(BodyMotion::Free)) => b.acceleration,
-            _ => Vector2::zeros(),
-        };
-        let offsets_now: Vec<Vector2<f64>> = (body_start..n)
-            .map(|w| positions[w] - body.as_ref().map_or(Vector2::zeros(), |b| b.center))
-            .collect();
-        let g_minus_a = |w: usize| -> Vector2<f64> {
-            if w >= body_start {
-                let b = body.as_ref().expect("body particles imply a body");
-                g - b.point_acceleration(offsets_now[w - body_start], known_linear)
-            } else {
-                g
-            }
-        };
-        let rhs = system.right_hand_side(nf, rho0, true, g_minus_a);
-        let mut solution: Vec<f64> = system
-            .particle_of
-            .iter()
-            .map(|&p| st.particles.pressure[p as usize])
-            .collect();
-        // ILU(0) in strips: the unknowns within half a kernel support of a cut between strips are that
-        // cut's separator (block_ilu), so the strips' interiors are factored and swept in parallel.
-        let strips = numerics.ilu_blocks;
-        let class_of_row: Vec<u32> = system
-            .particle_of
-            .iter()
-            .map(|&p| {
-                block_ilu::class_of(
-                    positions[p as usize].x,
-                    self.scene.basin.width,
-                    strips,
-                    0.5 * kernels.search_radius(),
+        // 1–4. Neighbours, free surface, prediction u* = u + Δt (g + ν∇²u + repulsion), ∇·u*.
+        let nl = timings.time(Pass::Neighbours, || {
+            find_neighbours(ctx.kernels, &positions, nf)
+        });
+        let (surface, surface_p) = timings.time(Pass::FreeSurface, || {
+            let surface = detect_free_surface(&ctx, &nl.fluid, nf, self.lattice_sum);
+            let surface_p = if numerics.surface_pressure_offset {
+                let gradient = &st.pressure_gradient;
+                surface_pressure(
+                    &nl.fluid,
+                    &surface.free_surface,
+                    gradient,
+                    ctx.volume,
+                    0.5 * ctx.dx,
                 )
-            })
-            .collect();
-        let preconditioner = Preconditioner::with_strips(
-            numerics.preconditioner,
-            &system.matrix,
-            &class_of_row,
-            strips,
-        );
-        // Solves the system for one right-hand side (warm start in `x`); a solve that does not converge
-        // stops the step with the figures.
-        let solve = |rhs: &[f64], x: &mut [f64], tolerance: f64| -> Result<u64, SimulationError> {
-            let report = bicgstab::solve(
-                &system.matrix,
-                &preconditioner,
-                rhs,
-                x,
-                tolerance,
-                numerics.ppe_max_iterations,
-            );
-            if report.converged {
-                Ok(report.iterations as u64)
             } else {
-                Err(SimulationError::PressureNotConverged {
-                    time,
-                    iterations: report.iterations,
-                    residual: report.relative_residual,
-                    tolerance,
-                })
-            }
-        };
-        let mut iterations = solve(&rhs, &mut solution, numerics.ppe_tolerance)?;
+                vec![0.0; nf]
+            };
+            (surface, surface_p)
+        });
+        let prediction = timings.time(Pass::Prediction, || {
+            let free = &surface.free_surface;
+            predict_velocities(&ctx, &nl.fluid, &p.velocity, free, &repulsion, body_start)
+        });
+        let divergence = timings.time(Pass::Divergence, || {
+            velocity_divergence(&nl.fluid, &prediction.velocity, ctx.volume, nf)
+        });
 
-        // Body load from a pressure field: −Σ p_s n ΔΓ over the outer ring, with the pressure carried from the
-        // ring (at r − dx/2) to the surface by the Neumann gradient ρ₀(g − a).
-        let ring: Vec<usize> = (body_start..n)
-            .filter(|&w| st.particles.layer[w] == 0)
-            .collect();
-        let arc = body
-            .as_ref()
-            .map_or(0.0, |b| 2.0 * PI * b.radius / ring.len().max(1) as f64);
-        let surface_force = |field: &[f64], gma: &dyn Fn(usize) -> Vector2<f64>| -> Vector2<f64> {
-            let b = body.as_ref().expect("only called with a body");
-            let mut f = Vector2::zeros();
-            for &w in &ring {
-                let u = system.unknown_of[w];
-                if u == NOT_AN_UNKNOWN {
-                    continue;
-                }
-                let normal = st.particles.normal[w];
-                let lever = b.radius - offsets_now[w - body_start].norm();
-                let p_surface = field[u as usize] + rho0 * gma(w).dot(&(normal * lever));
-                f -= normal * (p_surface * arc);
-            }
-            f
+        // 5. Pressure: ∇²p = ρ₀ ∇·u*/Δt, ∂p/∂n = ρ₀ (g − a)·n, and the body's load.
+        let inputs = PressureInputs {
+            neighbours: &nl,
+            surface: &surface,
+            surface_pressure: &surface_p,
+            divergence: &divergence,
+            prediction: &prediction,
+            positions: &positions,
+            normals: &p.normal,
+            layers: &p.layer,
+            previous_pressure: &p.pressure,
+            previous_gradient: &st.pressure_gradient,
+            body: st.body.as_ref(),
+            body_start,
+            basin_width: width,
+            stored_responses: [&st.response_x, &st.response_y],
+            steps: st.steps,
+            estimate_added_mass: self.estimate_added_mass_now,
+            repulsion_on: repulsion.is_on(),
         };
-        let reaction = |part: &[Vector2<f64>]| {
-            let fx = ordered_sum(nf, |i| -rho0 * volume * part[i].x);
-            let fy = ordered_sum(nf, |i| -rho0 * volume * part[i].y);
-            Vector2::new(fx, fy)
-        };
-        let viscous_force = if body.is_some() && nu > 0.0 {
-            // Reaction of the body-particle part of the fluid's viscous acceleration.
-            reaction(&viscous_from_body)
-        } else {
-            Vector2::zeros()
-        };
-        // Reaction of the repulsion of free-surface particles off the body, counted with the pressure.
-        let contact_force = if body.is_some() && repulsion_k > 0.0 {
-            reaction(&contact_from_body)
-        } else {
-            Vector2::zeros()
-        };
+        let outcome = solve_pressure(&ctx, &inputs, timings)?;
 
-        let mut linear_acceleration = known_linear;
-        let free = motion == Some(BodyMotion::Free);
-        let estimate = motion == Some(BodyMotion::Prescribed) && self.estimate_added_mass_now;
-        if free || estimate {
-            let b = body
-                .as_ref()
-                .expect("free or prescribed motion implies a body");
-            // The pressure is affine in the body's acceleration a: p(a) = p(a₀) + (a − a₀)·(pₓ, p_y), with a₀
-            // the acceleration of the first solve. Solve for the responses pₓ, p_y (warm-started) and close
-            // Newton's law (m + M) a = F(a₀) + M a₀ + m g implicitly, with M the added-mass matrix: stable at
-            // any mass ratio (no explicit-coupling instability). A free body re-solves the responses every
-            // `numerics.added_mass_refresh` steps and reuses them in between: they follow the wetted
-            // geometry, which a step changes by a fraction of dx, and enter only multiplied by a − a₀.
-            let refresh_every = numerics.added_mass_refresh.max(1) as u64;
-            let refresh = !free || st.steps % refresh_every == 0;
-            let mut responses = [Vec::new(), Vec::new()];
-            let mut response_forces = [Vector2::zeros(); 2];
-            for (axis, response) in responses.iter_mut().enumerate() {
-                let unit = if axis == 0 {
-                    Vector2::new(1.0, 0.0)
-                } else {
-                    Vector2::new(0.0, 1.0)
-                };
-                let gma = |w: usize| {
-                    if w >= body_start {
-                        -unit
-                    } else {
-                        Vector2::zeros()
-                    }
-                };
-                let rhs_axis = system.right_hand_side(nf, rho0, false, gma);
-                let stored = if axis == 0 {
-                    &st.response_x
-                } else {
-                    &st.response_y
-                };
-                // A prescribed body's first estimate starts from zero.
-                let mut x: Vec<f64> = system
-                    .particle_of
-                    .iter()
-                    .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
-                    .collect();
-                if refresh {
-                    // A free body needs the responses only to close Newton's law (see `response_tolerance`); a
-                    // prescribed body reports them as its added mass.
-                    let tolerance = if free {
-                        numerics.response_tolerance
-                    } else {
-                        numerics.ppe_tolerance
-                    };
-                    iterations += solve(&rhs_axis, &mut x, tolerance)?;
-                }
-                response_forces[axis] = surface_force(&x, &gma);
-                *response = x;
-            }
-            let base_force = surface_force(&solution, &g_minus_a);
-            let added = Matrix2::new(
-                -response_forces[0].x,
-                -response_forces[1].x,
-                -response_forces[0].y,
-                -response_forces[1].y,
+        // 6. Correction u = u* − Δt ∇p/ρ₀ and move x += Δt u.
+        let (grad_p, corrected) = timings.time(Pass::Correction, || {
+            let grad_p = pressure_gradient(
+                numerics.pressure_gradient,
+                &nl.fluid,
+                &outcome.pressure,
+                ctx.volume,
+                nf,
             );
-            // The added mass of a body is symmetric positive semi-definite. With only a few ring particles
-            // wet (a light cylinder at the surface) the discrete response can lose that (the carry of the
-            // ring pressure to the surface dominates), and a negative eigenvalue near −m would make the
-            // coupling blow up: use the symmetric part with its negative eigenvalues set to zero.
-            let added = physical_added_mass(added);
-            let system_matrix = Matrix2::identity() * b.mass + added;
-            let load =
-                base_force + added * known_linear + viscous_force + contact_force + g * b.mass;
-            if free {
-                let a = system_matrix
-                    .try_inverse()
-                    .map(|inv| inv * load)
-                    .ok_or_else(|| SimulationError::NonFinite {
-                        time,
-                        what: "singular body mass matrix".into(),
-                    })?;
-                let change = a - known_linear;
-                for (u, value) in solution.iter_mut().enumerate() {
-                    *value += change.x * responses[0][u] + change.y * responses[1][u];
-                }
-                linear_acceleration = a;
-            }
-            if refresh {
-                // Kept for the next warm start (and, for a prescribed body, the next estimate).
-                let mut rx = vec![0.0; n];
-                let mut ry = vec![0.0; n];
-                for (u, &p) in system.particle_of.iter().enumerate() {
-                    rx[p as usize] = responses[0][u];
-                    ry[p as usize] = responses[1][u];
-                }
-                st.response_x = rx;
-                st.response_y = ry;
-            }
-            if let Some(body) = st.body.as_mut() {
-                body.added_mass = [
-                    [added[(0, 0)], added[(0, 1)]],
-                    [added[(1, 0)], added[(1, 1)]],
-                ];
-            }
-        }
-
-        // Pressures back onto the particles.
-        let mut pressure = vec![0.0; n];
-        pressure[..nf].copy_from_slice(&dirichlet_pressure);
-        for (u, &p) in system.particle_of.iter().enumerate() {
-            pressure[p as usize] = solution[u];
-        }
-        let final_gma = |w: usize| -> Vector2<f64> {
-            if w >= body_start {
-                let b = body.as_ref().expect("body particles imply a body");
-                g - b.point_acceleration(offsets_now[w - body_start], linear_acceleration)
-            } else {
-                g
-            }
-        };
-        let pressure_load = if body.is_some() {
-            surface_force(&solution, &final_gma) + contact_force
-        } else {
-            Vector2::zeros()
-        };
-        let torque = if body.is_some() && nu > 0.0 {
-            ordered_sum(nf, |i| {
-                let r = positions[i] - body.as_ref().map_or(Vector2::zeros(), |b| b.center);
-                let f = -viscous_from_body[i] * (rho0 * volume);
-                r.x * f.y - r.y * f.x
-            })
-        } else {
-            0.0
-        };
-
-        // 6. Correction and move.
-        let grad_p =
-            pressure_gradient(numerics.pressure_gradient, &fluid_nl, &pressure, volume, nf);
-        let new_velocity: Vec<Vector2<f64>> = (0..nf)
-            .into_par_iter()
-            .map(|i| predicted[i] - grad_p[i] * (dt / rho0))
-            .collect();
-        let max_acceleration = (0..nf)
-            .into_par_iter()
-            .map(|i| (new_velocity[i] - st.particles.velocity[i]).norm() / dt)
-            .reduce(|| 0.0, f64::max);
-        st.particles.velocity[..nf].copy_from_slice(&new_velocity);
-        for (x, v) in st.particles.position[..nf].iter_mut().zip(&new_velocity) {
-            *x += v * dt;
-        }
-        st.particles.pressure = pressure;
+            let corrected = correct_velocities(
+                &prediction.velocity,
+                &grad_p,
+                &p.velocity,
+                dt,
+                ctx.rest_density,
+            );
+            (grad_p, corrected)
+        });
+        let particles = &mut st.particles;
+        particles.velocity[..nf].copy_from_slice(&corrected.velocity);
+        move_particles(&mut particles.position[..nf], &corrected.velocity, dt);
+        particles.pressure = outcome.pressure;
         st.pressure_gradient = grad_p;
 
-        // 7. The body.
-        if let Some(b) = st.body.as_mut() {
-            match b.motion {
-                BodyMotion::Free => {
-                    // Constant acceleration over the step, x += v Δt + ½ a Δt² (the path an FMU master's
-                    // kinematics follow too): exact in free fall, where the symplectic x += v_new Δt
-                    // gains ½ g Δt per unit time (1.6 mm over the reference's 0.32 s fall at Δt = 1 ms).
-                    b.acceleration = linear_acceleration;
-                    b.center += b.velocity * dt + linear_acceleration * (0.5 * dt * dt);
-                    b.velocity += linear_acceleration * dt;
-                    b.angular_acceleration = torque / b.inertia;
-                    b.angle += b.angular_velocity * dt + 0.5 * b.angular_acceleration * dt * dt;
-                    b.angular_velocity += b.angular_acceleration * dt;
+        // 7. The body moves with its acceleration and carries its particles.
+        if let (Some(b), Some(body_outcome)) = (st.body.as_mut(), outcome.body) {
+            timings.time(Pass::Body, || {
+                if let Some(m) = body_outcome.added_mass {
+                    b.added_mass = [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]];
                 }
-                BodyMotion::Prescribed => {
-                    if let Some(k) = b.kinematics {
-                        b.center = k.position_at(time + dt);
-                        b.velocity = k.velocity_at(time + dt);
-                        b.acceleration = k.acceleration;
-                    }
+                if let Some([rx, ry]) = body_outcome.responses {
+                    st.response_x = rx;
+                    st.response_y = ry;
                 }
-                BodyMotion::Fixed => {}
-            }
-            for k in 0..b.offsets.len() {
-                let offset = b.rotated_offset(k);
-                st.particles.position[body_start + k] = b.center + offset;
-                st.particles.velocity[body_start + k] = b.point_velocity(offset);
-                st.particles.normal[body_start + k] = if offset.norm() > 0.0 {
-                    offset / offset.norm()
-                } else {
-                    Vector2::new(0.0, 1.0)
-                };
-            }
-            st.body_load = BodyLoad {
-                pressure: pressure_load,
-                viscous: viscous_force,
-                torque,
-            };
-            check_inside(b.center, b.radius, self.scene.basin.width, time + dt)?;
+                let load = body_outcome.load;
+                advance_body(
+                    b,
+                    body_outcome.linear_acceleration,
+                    load.torque,
+                    ctx.time,
+                    dt,
+                );
+                place_body_particles(b, particles);
+                st.body_load = load;
+                check_inside(b.center, b.radius, width, ctx.time + dt)
+            })?;
         }
 
         // 8. Shifting.
         if numerics.shifting && numerics.shifting_coefficient > 0.0 {
-            let w_dx = kernels.smoothing.value(self.dx);
-            let shifts = shift_displacements(
-                &ShiftParameters {
-                    coefficient: numerics.shifting_coefficient,
-                    h,
-                    dt,
-                    volume,
-                    max_fraction_of_travel: numerics.shifting_max,
-                    w_dx,
-                },
-                &kernels.smoothing,
-                &fluid_nl,
-                &st.particles.position,
-                &st.particles.velocity,
-                &near_surface,
-                nf,
-            );
-            for (i, s) in shifts.iter().enumerate() {
-                st.particles.position[i] += s;
-            }
-        }
-
-        // 9. Safety net at the wall lines, and sanity.
-        let width = self.scene.basin.width;
-        for i in 0..nf {
-            let p = &mut st.particles.position[i];
-            let v = &mut st.particles.velocity[i];
-            if !(p.x.is_finite() && p.y.is_finite() && v.x.is_finite() && v.y.is_finite()) {
-                return Err(SimulationError::NonFinite {
-                    time: time + dt,
-                    what: format!("fluid particle {i}"),
-                });
-            }
-            let mut reflected = false;
-            if p.x < 0.0 {
-                p.x = -p.x;
-                v.x = v.x.abs();
-                reflected = true;
-            }
-            if p.x > width {
-                p.x = 2.0 * width - p.x;
-                v.x = -v.x.abs();
-                reflected = true;
-            }
-            if p.y < 0.0 {
-                p.y = -p.y;
-                v.y = v.y.abs();
-                reflected = true;
-            }
-            if reflected {
-                st.particles_reflected += 1;
-            }
-        }
-
-        // A fluid particle that ends up inside the body (a sheet thrown onto it) is put back just outside
-        // the surface with its inward relative velocity removed, and counted.
-        if let Some(b) = st.body.as_ref() {
-            let clearance = b.radius + 0.25 * self.dx;
-            for i in 0..nf {
-                let offset = st.particles.position[i] - b.center;
-                let distance = offset.norm();
-                if distance < b.radius && distance > 0.0 {
-                    let n = offset / distance;
-                    st.particles.position[i] = b.center + n * clearance;
-                    let surface_velocity = b.point_velocity(n * b.radius);
-                    let relative = st.particles.velocity[i] - surface_velocity;
-                    let inward = relative.dot(&n);
-                    if inward < 0.0 {
-                        st.particles.velocity[i] -= n * inward;
-                    }
-                    st.particles_reflected += 1;
+            timings.time(Pass::Shifting, || {
+                let near = &surface.near_surface;
+                let shifts = shift_displacements(
+                    &shift,
+                    &ctx.kernels.smoothing,
+                    &nl.fluid,
+                    &particles.position,
+                    &particles.velocity,
+                    near,
+                    nf,
+                );
+                for (x, s) in particles.position.iter_mut().zip(&shifts) {
+                    *x += s;
                 }
-            }
+            });
         }
-        st.free_surface = free_surface;
-        st.max_acceleration = max_acceleration;
-        st.time = time + dt;
+
+        // 9. Safety net at the walls and the body, and sanity.
+        timings.time(Pass::Safety, || {
+            let (x, u) = (&mut particles.position[..nf], &mut particles.velocity[..nf]);
+            st.particles_reflected += reflect_at_walls(x, u, width, ctx.time + dt)?;
+            if let Some(b) = st.body.as_ref() {
+                st.particles_reflected += push_out_of_body(b, x, u, b.radius + 0.25 * ctx.dx);
+            }
+            Ok::<_, SimulationError>(())
+        })?;
+        st.free_surface = surface.free_surface;
+        st.max_acceleration = corrected.max_acceleration;
+        st.time = ctx.time + dt;
         st.steps += 1;
         st.last_dt = dt;
-        st.last_ppe_iterations = iterations;
-        st.ppe_iterations_total += iterations;
+        st.last_ppe_iterations = outcome.iterations;
+        st.ppe_iterations_total += outcome.iterations;
         Ok(())
+    }
+
+    /// The shifting settings of a step of length `dt`.
+    fn shift_parameters(&self, dt: f64) -> ShiftParameters {
+        let n = &self.scene.numerics;
+        ShiftParameters {
+            coefficient: n.shifting_coefficient,
+            h: self.h,
+            dt,
+            volume: self.volume,
+            max_fraction_of_travel: n.shifting_max,
+            w_dx: self.kernels.smoothing.value(self.dx),
+        }
+    }
+
+    /// Wall time spent in each pass since the simulation was made (or the timings cleared).
+    pub fn pass_timings(&self) -> &PassTimings {
+        &self.timings
+    }
+
+    /// Forgets the pass timings measured so far.
+    pub fn clear_pass_timings(&mut self) {
+        self.timings.clear();
     }
 
     /// For a prescribed body: estimate the added-mass matrix (the pressure response to unit accelerations)
@@ -1062,44 +650,6 @@ fn lattice_spacing(dx: f64, width: f64) -> f64 {
         dx
     } else {
         fitted
-    }
-}
-
-/// The nearest symmetric positive semi-definite matrix (in the Frobenius norm) to `m`.
-fn physical_added_mass(m: Matrix2<f64>) -> Matrix2<f64> {
-    let symmetric = (m + m.transpose()) * 0.5;
-    let eigen = symmetric.symmetric_eigen();
-    let clipped = eigen.eigenvalues.map(|l| l.max(0.0));
-    eigen.eigenvectors * Matrix2::from_diagonal(&clipped) * eigen.eigenvectors.transpose()
-}
-
-/// Refuses a cylinder centre that puts it through a wall or the floor.
-fn check_inside(
-    center: Vector2<f64>,
-    radius: f64,
-    width: f64,
-    time: f64,
-) -> Result<(), SimulationError> {
-    let reason = if center.y - radius <= 0.0 {
-        Some(format!(
-            "its bottom (y = {:.4} m) reached the floor",
-            center.y - radius
-        ))
-    } else if center.x - radius <= 0.0 {
-        Some("it reached the left wall".to_string())
-    } else if center.x + radius >= width {
-        Some("it reached the right wall".to_string())
-    } else {
-        None
-    };
-    match reason {
-        Some(reason) => Err(SimulationError::BodyLeftBasin {
-            time,
-            x: center.x,
-            y: center.y,
-            reason,
-        }),
-        None => Ok(()),
     }
 }
 

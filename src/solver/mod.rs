@@ -5,7 +5,4 @@ pub mod block_ilu;
 pub mod neighbour_search;
 pub mod parallel;
 pub mod preconditioner;
-pub mod pressure_gradient;
-pub mod pressure_poisson;
-pub mod shifting;
 pub mod sparse_matrix;

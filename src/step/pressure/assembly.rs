@@ -12,8 +12,8 @@
 //! Adami, Hu & Adams 2012, J. Comput. Phys. 231:7057, eq. 27):
 //!   p_w − Σ_f W_wf p_f / Σ_f W_wf = ρ₀ (g − a_w)·Σ_f W_wf (x_w − x_f) / Σ_f W_wf.
 
-use super::neighbour_search::NeighbourLists;
-use super::sparse_matrix::SparseMatrix;
+use crate::solver::neighbour_search::NeighbourLists;
+use crate::solver::sparse_matrix::SparseMatrix;
 use nalgebra::Vector2;
 use rayon::prelude::*;
 
@@ -21,6 +21,7 @@ use rayon::prelude::*;
 pub const NOT_AN_UNKNOWN: u32 = u32::MAX;
 
 /// What the assembly reads.
+#[derive(Clone, Copy)]
 pub struct PoissonInputs<'a> {
     pub fluid_count: usize,
     pub particle_count: usize,
@@ -94,6 +95,41 @@ impl PressureSystem {
 /// Assembles the system. Boundary rows' right-hand sides are left at zero: build the full one with
 /// [`PressureSystem::right_hand_side`] for the accelerations of the step.
 pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
+    let (unknown_of, particle_of) = number_unknowns(inputs);
+    let unknowns = particle_of.len();
+    // Rows are assembled in chunks on the pool's threads and concatenated in order.
+    const ROW_CHUNK: usize = 256;
+    let chunks: Vec<RowChunk> = (0..unknowns.div_ceil(ROW_CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let lo = c * ROW_CHUNK;
+            let hi = (lo + ROW_CHUNK).min(unknowns);
+            let mut chunk = RowChunk::with_capacity(hi - lo);
+            for u in lo..hi {
+                let p = particle_of[u] as usize;
+                let before = chunk.columns.len();
+                chunk.columns.push(u as u32);
+                chunk.values.push(0.0);
+                let (diagonal, rhs, lever) = if p < inputs.fluid_count {
+                    fluid_row(inputs, &unknown_of, p, &mut chunk)
+                } else {
+                    boundary_row(inputs, &unknown_of, p, &mut chunk)
+                };
+                chunk.values[before] = diagonal;
+                chunk.diagonal.push(diagonal);
+                chunk.rhs.push(rhs);
+                chunk.levers.push(lever);
+                chunk.lengths.push(chunk.columns.len() - before);
+            }
+            chunk
+        })
+        .collect();
+    concatenate(chunks, unknown_of, particle_of)
+}
+
+/// Unknowns: the fluid particles not on the free surface, then the boundary particles with fluid in
+/// reach. Returns the unknown of each particle and the particle of each unknown.
+fn number_unknowns(inputs: &PoissonInputs) -> (Vec<u32>, Vec<u32>) {
     let nf = inputs.fluid_count;
     let n = inputs.particle_count;
     let mut unknown_of = vec![NOT_AN_UNKNOWN; n];
@@ -110,95 +146,107 @@ pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
             particle_of.push(w as u32);
         }
     }
-    let unknowns = particle_of.len();
+    (unknown_of, particle_of)
+}
 
-    const ROW_CHUNK: usize = 256;
-    type Chunk = (
-        Vec<usize>,
-        Vec<u32>,
-        Vec<f64>,
-        Vec<f64>,
-        Vec<f64>,
-        Vec<Vector2<f64>>,
-    );
-    let chunks: Vec<Chunk> = (0..unknowns.div_ceil(ROW_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let lo = c * ROW_CHUNK;
-            let hi = (lo + ROW_CHUNK).min(unknowns);
-            let mut lengths = Vec::with_capacity(hi - lo);
-            let mut columns = Vec::with_capacity((hi - lo) * 40);
-            let mut values = Vec::with_capacity((hi - lo) * 40);
-            let mut diagonal = Vec::with_capacity(hi - lo);
-            let mut rhs = Vec::with_capacity(hi - lo);
-            let mut levers = Vec::with_capacity(hi - lo);
-            for u in lo..hi {
-                let p = particle_of[u] as usize;
-                let before = columns.len();
-                columns.push(u as u32);
-                values.push(0.0);
-                if p < nf {
-                    let mut diag = 0.0;
-                    let mut known = 0.0;
-                    let mut linear_bias = Vector2::zeros();
-                    for nb in inputs.fluid_neighbours.of(p) {
-                        let r_sq = nb.r_ij.norm_squared();
-                        let a = -2.0 * inputs.volume * r_sq * nb.dw / (r_sq + inputs.eta_squared);
-                        diag += a;
-                        linear_bias += nb.r_ij * a;
-                        let j = nb.j as usize;
-                        let col = unknown_of[j];
-                        if col != NOT_AN_UNKNOWN {
-                            columns.push(col);
-                            values.push(-a);
-                        } else if j < nf {
-                            known += a * inputs.dirichlet_pressure[j];
-                        }
-                    }
-                    values[before] = diag;
-                    diagonal.push(diag);
-                    let dt = inputs.dt;
-                    let mut b = -inputs.rest_density * inputs.divergence[p] / dt + known;
-                    if let Some(gradient) = inputs.previous_gradient {
-                        // For a linear field the row gives Σⱼ aᵢⱼ (pᵢ − pⱼ) = ∇p·Σⱼ aᵢⱼ rᵢⱼ, not 0, where the
-                        // support is cut (below the free surface): remove that bias with last step's ∇p.
-                        b += gradient[p].dot(&linear_bias);
-                    }
-                    if inputs.density_invariance > 0.0 {
-                        b -= inputs.density_invariance * (inputs.rest_density - inputs.density[p])
-                            / (dt * dt);
-                    }
-                    rhs.push(b);
-                    levers.push(Vector2::zeros());
-                } else {
-                    let list = inputs.boundary_neighbours.of(p - nf);
-                    let total: f64 = list.iter().map(|nb| nb.w).sum();
-                    let mut lever = Vector2::zeros();
-                    let mut known_boundary = 0.0;
-                    if total > 0.0 {
-                        for nb in list {
-                            let weight = nb.w / total;
-                            lever += nb.r_ij * weight;
-                            let col = unknown_of[nb.j as usize];
-                            if col != NOT_AN_UNKNOWN && weight != 0.0 {
-                                columns.push(col);
-                                values.push(-weight);
-                            } else {
-                                known_boundary += weight * inputs.dirichlet_pressure[nb.j as usize];
-                            }
-                        }
-                    }
-                    values[before] = 1.0;
-                    diagonal.push(1.0);
-                    rhs.push(known_boundary);
-                    levers.push(lever);
-                }
-                lengths.push(columns.len() - before);
+/// Rows of a run of unknowns, in compressed form.
+struct RowChunk {
+    lengths: Vec<usize>,
+    columns: Vec<u32>,
+    values: Vec<f64>,
+    diagonal: Vec<f64>,
+    rhs: Vec<f64>,
+    levers: Vec<Vector2<f64>>,
+}
+
+impl RowChunk {
+    fn with_capacity(rows: usize) -> Self {
+        Self {
+            lengths: Vec::with_capacity(rows),
+            columns: Vec::with_capacity(rows * 40),
+            values: Vec::with_capacity(rows * 40),
+            diagonal: Vec::with_capacity(rows),
+            rhs: Vec::with_capacity(rows),
+            levers: Vec::with_capacity(rows),
+        }
+    }
+}
+
+/// The off-diagonal entries of fluid row `p` (pushed onto `chunk`), and its diagonal, right-hand side
+/// and (zero) lever: Σⱼ aᵢⱼ (pᵢ − pⱼ) = −ρ₀ (∇·u*)ᵢ/Δt + Σ_known aᵢⱼ pⱼ [+ ∇pⁿ⁻¹·Σⱼ aᵢⱼ rᵢⱼ]
+/// [− γ (ρ₀ − ρᵢ)/Δt²].
+fn fluid_row(
+    inputs: &PoissonInputs,
+    unknown_of: &[u32],
+    p: usize,
+    chunk: &mut RowChunk,
+) -> (f64, f64, Vector2<f64>) {
+    let nf = inputs.fluid_count;
+    let mut diag = 0.0;
+    let mut known = 0.0;
+    let mut linear_bias = Vector2::zeros();
+    for nb in inputs.fluid_neighbours.of(p) {
+        let r_sq = nb.r_ij.norm_squared();
+        let a = -2.0 * inputs.volume * r_sq * nb.dw / (r_sq + inputs.eta_squared);
+        diag += a;
+        linear_bias += nb.r_ij * a;
+        let j = nb.j as usize;
+        let col = unknown_of[j];
+        if col != NOT_AN_UNKNOWN {
+            chunk.columns.push(col);
+            chunk.values.push(-a);
+        } else if j < nf {
+            known += a * inputs.dirichlet_pressure[j];
+        }
+    }
+    let dt = inputs.dt;
+    let mut b = -inputs.rest_density * inputs.divergence[p] / dt + known;
+    if let Some(gradient) = inputs.previous_gradient {
+        // For a linear field the row gives Σⱼ aᵢⱼ (pᵢ − pⱼ) = ∇p·Σⱼ aᵢⱼ rᵢⱼ, not 0, where the support is
+        // cut (below the free surface): remove that bias with last step's ∇p.
+        b += gradient[p].dot(&linear_bias);
+    }
+    if inputs.density_invariance > 0.0 {
+        b -= inputs.density_invariance * (inputs.rest_density - inputs.density[p]) / (dt * dt);
+    }
+    (diag, b, Vector2::zeros())
+}
+
+/// The entries of boundary row `p` (pushed onto `chunk`), its unit diagonal, the known part of its
+/// right-hand side (Dirichlet neighbours) and its lever Σ_f W_wf (x_w − x_f) / Σ_f W_wf.
+fn boundary_row(
+    inputs: &PoissonInputs,
+    unknown_of: &[u32],
+    p: usize,
+    chunk: &mut RowChunk,
+) -> (f64, f64, Vector2<f64>) {
+    let list = inputs.boundary_neighbours.of(p - inputs.fluid_count);
+    let total: f64 = list.iter().map(|nb| nb.w).sum();
+    let mut lever = Vector2::zeros();
+    let mut known_boundary = 0.0;
+    if total > 0.0 {
+        for nb in list {
+            let weight = nb.w / total;
+            lever += nb.r_ij * weight;
+            let col = unknown_of[nb.j as usize];
+            if col != NOT_AN_UNKNOWN && weight != 0.0 {
+                chunk.columns.push(col);
+                chunk.values.push(-weight);
+            } else {
+                known_boundary += weight * inputs.dirichlet_pressure[nb.j as usize];
             }
-            (lengths, columns, values, diagonal, rhs, levers)
-        })
-        .collect();
+        }
+    }
+    (1.0, known_boundary, lever)
+}
 
+/// The chunks' rows in order as one system.
+fn concatenate(
+    chunks: Vec<RowChunk>,
+    unknown_of: Vec<u32>,
+    particle_of: Vec<u32>,
+) -> PressureSystem {
+    let unknowns = particle_of.len();
     let mut matrix = SparseMatrix {
         row_start: Vec::with_capacity(unknowns + 1),
         column: Vec::new(),
@@ -208,17 +256,17 @@ pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
     let mut rhs = Vec::with_capacity(unknowns);
     let mut neumann_lever = Vec::with_capacity(unknowns);
     matrix.row_start.push(0);
-    for (lengths, columns, values, diagonal, b, levers) in chunks {
+    for chunk in chunks {
         let mut offset = *matrix.row_start.last().expect("row_start begins with 0");
-        for l in lengths {
+        for l in chunk.lengths {
             offset += l;
             matrix.row_start.push(offset);
         }
-        matrix.column.extend(columns);
-        matrix.value.extend(values);
-        matrix.diagonal.extend(diagonal);
-        rhs.extend(b);
-        neumann_lever.extend(levers);
+        matrix.column.extend(chunk.columns);
+        matrix.value.extend(chunk.values);
+        matrix.diagonal.extend(chunk.diagonal);
+        rhs.extend(chunk.rhs);
+        neumann_lever.extend(chunk.levers);
     }
     PressureSystem {
         matrix,
@@ -227,6 +275,37 @@ pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
         particle_of,
         neumann_lever,
     }
+}
+
+/// Assembles the system with the free surface given by `dirichlet` / `dirichlet_pressure` (inside
+/// `inputs`), then gives every cluster cut off from the free surface (a drop resting on the body, say)
+/// its `previous_pressure` as known values and assembles again, so the system stays non-singular.
+/// Returns the system and the given pressure of each fluid particle.
+pub fn assemble_anchored(
+    inputs: &PoissonInputs,
+    previous_pressure: &[f64],
+) -> (PressureSystem, Vec<bool>, Vec<f64>) {
+    let system = assemble(inputs);
+    let cut_off: Vec<usize> = system
+        .unanchored_particles()
+        .into_iter()
+        .filter(|&p| p < inputs.fluid_count)
+        .collect();
+    let mut dirichlet = inputs.dirichlet.to_vec();
+    let mut dirichlet_pressure = inputs.dirichlet_pressure.to_vec();
+    if cut_off.is_empty() {
+        return (system, dirichlet, dirichlet_pressure);
+    }
+    for &p in &cut_off {
+        dirichlet[p] = true;
+        dirichlet_pressure[p] = previous_pressure[p];
+    }
+    let system = assemble(&PoissonInputs {
+        dirichlet: &dirichlet,
+        dirichlet_pressure: &dirichlet_pressure,
+        ..*inputs
+    });
+    (system, dirichlet, dirichlet_pressure)
 }
 
 impl PressureSystem {

@@ -1,7 +1,8 @@
-//! Particle shifting (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys. 231:1499).
+//! Pass 8: particle shifting (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys. 231:1499), which keeps
+//! the particles evenly spread.
 
-use super::neighbour_search::NeighbourLists;
 use crate::kernel::SmoothingKernel;
+use crate::solver::neighbour_search::NeighbourLists;
 use nalgebra::Vector2;
 use rayon::prelude::*;
 

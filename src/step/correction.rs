@@ -1,7 +1,8 @@
-//! The pressure gradient of the velocity correction, with the monotone-derivative kernel W̃.
+//! Pass 6: the correction uⁿ⁺¹ = u* − Δt ∇p/ρ₀ and the move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹, with the pressure
+//! gradient of the monotone-derivative kernel W̃.
 
-use super::neighbour_search::NeighbourLists;
 use crate::scene::PressureGradient;
+use crate::solver::neighbour_search::NeighbourLists;
 use nalgebra::{Matrix2, Vector2};
 use rayon::prelude::*;
 
@@ -49,4 +50,43 @@ pub fn pressure_gradient(
             }
         })
         .collect()
+}
+
+/// The corrected velocities of the fluid particles.
+pub struct Correction {
+    /// uⁿ⁺¹ᵢ = u*ᵢ − Δt ∇pᵢ / ρ₀.
+    pub velocity: Vec<Vector2<f64>>,
+    /// maxᵢ |uⁿ⁺¹ᵢ − uⁿᵢ| / Δt, for the next step's time-step limit.
+    pub max_acceleration: f64,
+}
+
+/// uⁿ⁺¹ᵢ = u*ᵢ − Δt ∇pᵢ / ρ₀ for the fluid particles (the projection of Chorin 1968 as in Cummins &
+/// Rudman 1999), and the largest acceleration over the step.
+pub fn correct_velocities(
+    predicted: &[Vector2<f64>],
+    gradient: &[Vector2<f64>],
+    old_velocity: &[Vector2<f64>],
+    dt: f64,
+    rest_density: f64,
+) -> Correction {
+    let nf = gradient.len();
+    let velocity: Vec<Vector2<f64>> = (0..nf)
+        .into_par_iter()
+        .map(|i| predicted[i] - gradient[i] * (dt / rest_density))
+        .collect();
+    let max_acceleration = (0..nf)
+        .into_par_iter()
+        .map(|i| (velocity[i] - old_velocity[i]).norm() / dt)
+        .reduce(|| 0.0, f64::max);
+    Correction {
+        velocity,
+        max_acceleration,
+    }
+}
+
+/// xⁿ⁺¹ᵢ = xⁿᵢ + Δt uⁿ⁺¹ᵢ (the fluid particles are the first `velocity.len()`).
+pub fn move_particles(positions: &mut [Vector2<f64>], velocity: &[Vector2<f64>], dt: f64) {
+    for (x, v) in positions.iter_mut().zip(velocity) {
+        *x += v * dt;
+    }
 }

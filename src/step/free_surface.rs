@@ -1,0 +1,96 @@
+//! Pass 2: the free surface, from the divergence of position, and what the surface particles carry.
+
+use super::StepContext;
+use crate::solver::neighbour_search::NeighbourLists;
+use nalgebra::Vector2;
+use rayon::prelude::*;
+
+/// How far above the free-surface threshold of ∇·r a particle still counts as near the surface (where
+/// the support is cut, shifting keeps only its tangential part and the density source is left out).
+pub const NEAR_SURFACE_MARGIN: f64 = 0.3;
+
+/// What the surface detection found for each fluid particle.
+pub struct SurfaceDetection {
+    /// ∇·rᵢ = −Σⱼ Vⱼ rᵢⱼ·∇Wᵢⱼ: 2 inside the fluid in 2D, about 1 on a flat surface.
+    pub divergence_r: Vec<f64>,
+    /// ∇·r below the threshold: the free surface, where the pressure is given, not solved for.
+    pub free_surface: Vec<bool>,
+    /// ∇·r below the threshold plus [`NEAR_SURFACE_MARGIN`].
+    pub near_surface: Vec<bool>,
+    /// The summation density ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W, or ρ₀ near the surface (the density-invariant source
+    /// is left out where the support is cut); empty unless `with_density`.
+    pub density: Vec<f64>,
+}
+
+/// Detects the free surface as ∇·rᵢ < `numerics.free_surface_threshold` (Lee et al. 2008, J. Comput.
+/// Phys. 227:8417) and, when the density-invariant source is on, measures the summation density
+/// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / `lattice_sum` (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
+/// exactly.
+pub fn detect_free_surface(
+    ctx: &StepContext,
+    neighbours: &NeighbourLists,
+    fluid_count: usize,
+    lattice_sum: f64,
+) -> SurfaceDetection {
+    let threshold = ctx.numerics.free_surface_threshold;
+    let near_threshold = threshold + NEAR_SURFACE_MARGIN;
+    let self_weight = ctx.kernels.smoothing.value(0.0);
+    let (volume, rest_density) = (ctx.volume, ctx.rest_density);
+    let with_density = ctx.numerics.density_invariance > 0.0;
+    let (density, divergence_r): (Vec<f64>, Vec<f64>) = (0..fluid_count)
+        .into_par_iter()
+        .map(|i| {
+            let mut sum_w = self_weight;
+            let mut div_r = 0.0;
+            for nb in neighbours.of(i) {
+                sum_w += nb.w;
+                div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
+            }
+            // Near the free surface the summation density is low because the support is cut, and the
+            // density-invariant source would squeeze the surface layers together: ρ₀ there.
+            let rho = if div_r < near_threshold {
+                rest_density
+            } else {
+                rest_density * sum_w / lattice_sum
+            };
+            (rho, div_r)
+        })
+        .unzip();
+    SurfaceDetection {
+        free_surface: divergence_r.iter().map(|&d| d < threshold).collect(),
+        near_surface: divergence_r.iter().map(|&d| d < near_threshold).collect(),
+        density: if with_density { density } else { Vec::new() },
+        divergence_r,
+    }
+}
+
+/// The pressure a free-surface particle carries. It lies about dx/2 inside the surface, so its pressure
+/// is what last step's gradient gives over that distance along the outward normal
+/// n = −Σⱼ Vⱼ∇Wᵢⱼ / |Σⱼ Vⱼ∇Wᵢⱼ|: pᵢ = max(0, −∇pᵢⁿ⁻¹·n dx/2); zero in a splash (no neighbours) and for
+/// every particle off the surface.
+pub fn surface_pressure(
+    neighbours: &NeighbourLists,
+    free_surface: &[bool],
+    previous_gradient: &[Vector2<f64>],
+    volume: f64,
+    half_dx: f64,
+) -> Vec<f64> {
+    (0..free_surface.len())
+        .into_par_iter()
+        .map(|i| {
+            if !free_surface[i] {
+                return 0.0;
+            }
+            let mut inward = Vector2::zeros();
+            for nb in neighbours.of(i) {
+                inward += nb.r_ij * (nb.dw * volume);
+            }
+            let norm = inward.norm();
+            if norm == 0.0 {
+                return 0.0;
+            }
+            let outward = -inward / norm;
+            (-previous_gradient[i].dot(&outward) * half_dx).max(0.0)
+        })
+        .collect()
+}

@@ -1,0 +1,139 @@
+//! Pass 3: the prediction u* = uⁿ + Δt (g + ν∇²u + f_rep), everything but the pressure.
+
+use super::StepContext;
+use crate::scene::FreeSurface;
+use crate::solver::neighbour_search::NeighbourLists;
+use nalgebra::Vector2;
+use rayon::prelude::*;
+
+/// The free-surface repulsion: the potential ½K(r₀ − r)² for r < r₀ on every pair with a free-surface
+/// particle, with a dashpot on the pair's normal relative velocity.
+#[derive(Clone, Copy, Debug)]
+pub struct Repulsion {
+    /// K, 1/s² (0: off).
+    pub stiffness: f64,
+    /// r₀, m.
+    pub range: f64,
+    /// c = ζ √(2K) between two fluid particles (both move: the relative oscillator has ω² = 2K).
+    pub damping_fluid: f64,
+    /// c = ζ 2√K against a boundary particle.
+    pub damping_boundary: f64,
+}
+
+impl Repulsion {
+    pub fn new(settings: &FreeSurface, dx: f64) -> Self {
+        let k = settings.repulsion_stiffness;
+        let zeta = settings.repulsion_damping;
+        Self {
+            stiffness: k,
+            range: settings.repulsion_range * dx,
+            damping_fluid: zeta * (2.0 * k).sqrt(),
+            damping_boundary: zeta * 2.0 * k.sqrt(),
+        }
+    }
+
+    pub fn is_on(&self) -> bool {
+        self.stiffness > 0.0
+    }
+}
+
+/// The predicted velocities and the parts of the fluid's acceleration that body particles cause.
+pub struct Prediction {
+    /// u* of every particle: fluid particles as above; boundary particles take u + g Δt, which the
+    /// Neumann condition's g − a_w then removes, leaving them at their own velocity (see
+    /// `pressure::assembly`).
+    pub velocity: Vec<Vector2<f64>>,
+    /// Per fluid particle, the viscous acceleration from body particles (its reaction loads the body);
+    /// empty without a body.
+    pub viscous_from_body: Vec<Vector2<f64>>,
+    /// Per fluid particle, the repulsion from body particles (counted with the pressure load); empty
+    /// without a body.
+    pub contact_from_body: Vec<Vector2<f64>>,
+}
+
+/// u*ᵢ = uᵢ + Δt [g + Σⱼ 2νᵢⱼ Vⱼ rᵢⱼ·∇Wᵢⱼ/(rᵢⱼ² + η²) (uᵢ − uⱼ) + Σⱼ (K(r₀ − r) − c (uᵢ − uⱼ)·e) e].
+///
+/// The viscous term is that of Morris, Fox & Zhu (1997, J. Comput. Phys. 136:214, eq. 30), with
+/// νᵢⱼ = ν + ν_a between fluid particles and ν against boundary particles. The repulsion acts on pairs
+/// with a free-surface particle; against a boundary particle it keeps splashes and sheets (whose pressure
+/// is given, not solved) from passing through walls and the body. With no viscosity and no repulsion
+/// the loop over neighbours is not run.
+pub fn predict_velocities(
+    ctx: &StepContext,
+    neighbours: &NeighbourLists,
+    velocity: &[Vector2<f64>],
+    free_surface: &[bool],
+    repulsion: &Repulsion,
+    body_start: usize,
+) -> Prediction {
+    let nf = free_surface.len();
+    let n = velocity.len();
+    let with_body = body_start < n;
+    let viscous_on = ctx.fluid_viscosity > 0.0;
+    let g = ctx.gravity;
+    let parts: Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)> = (0..nf)
+        .into_par_iter()
+        .map(|i| {
+            let mut a = g;
+            let mut viscous_body = Vector2::zeros();
+            let mut contact_body = Vector2::zeros();
+            if viscous_on || repulsion.is_on() {
+                for nb in neighbours.of(i) {
+                    let j = nb.j as usize;
+                    if viscous_on {
+                        let r_sq = nb.r_ij.norm_squared();
+                        let pair_nu = if j < nf {
+                            ctx.fluid_viscosity
+                        } else {
+                            ctx.viscosity
+                        };
+                        let f =
+                            2.0 * pair_nu * ctx.volume * r_sq * nb.dw / (r_sq + ctx.eta_squared);
+                        let term = (velocity[i] - velocity[j]) * f;
+                        a += term;
+                        if j >= body_start {
+                            viscous_body += term;
+                        }
+                    }
+                    let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
+                    if repulsion.is_on() && surface_pair {
+                        let r = nb.r_ij.norm();
+                        if r < repulsion.range && r > 0.0 {
+                            let e = nb.r_ij / r;
+                            let c = if j < nf {
+                                repulsion.damping_fluid
+                            } else {
+                                repulsion.damping_boundary
+                            };
+                            let closing = (velocity[i] - velocity[j]).dot(&e);
+                            let push =
+                                e * (repulsion.stiffness * (repulsion.range - r) - c * closing);
+                            a += push;
+                            if j >= body_start {
+                                contact_body += push;
+                            }
+                        }
+                    }
+                }
+            }
+            (a, viscous_body, contact_body)
+        })
+        .collect();
+    let dt = ctx.dt;
+    let mut predicted: Vec<Vector2<f64>> = Vec::with_capacity(n);
+    predicted.extend((0..nf).map(|i| velocity[i] + parts[i].0 * dt));
+    predicted.extend((nf..n).map(|w| velocity[w] + g * dt));
+    let (viscous_from_body, contact_from_body) = if with_body {
+        (
+            parts.iter().map(|p| p.1).collect(),
+            parts.iter().map(|p| p.2).collect(),
+        )
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    Prediction {
+        velocity: predicted,
+        viscous_from_body,
+        contact_from_body,
+    }
+}

@@ -1,0 +1,301 @@
+//! Pass 5: the pressure. The Poisson system (assembly), the body's acceleration in its boundary rows,
+//! the solve, and the load on the body, for a free body closed with Newton's law through the added mass.
+
+pub mod assembly;
+pub mod body_load;
+pub mod boundary_rows;
+pub mod solve;
+
+use super::free_surface::SurfaceDetection;
+use super::neighbours::Neighbours;
+use super::prediction::Prediction;
+use super::{Pass, PassTimings, StepContext};
+use crate::error::SimulationError;
+use crate::rigid_body::RigidBody;
+use crate::scene::BodyMotion;
+use assembly::{assemble_anchored, PoissonInputs, PressureSystem};
+use body_load::{
+    added_mass_from_responses, reaction_on_body, viscous_torque, BodyLoad, BodySurface,
+};
+use boundary_rows::BodyFrame;
+use nalgebra::{Matrix2, Vector2};
+use solve::PressureSolver;
+
+/// What the pressure pass reads besides the step's constants.
+pub struct PressureInputs<'a> {
+    pub neighbours: &'a Neighbours,
+    pub surface: &'a SurfaceDetection,
+    /// The given pressure of each free-surface particle (zero elsewhere).
+    pub surface_pressure: &'a [f64],
+    /// ∇·u* of each fluid particle.
+    pub divergence: &'a [f64],
+    pub prediction: &'a Prediction,
+    /// Start-of-step positions, normals and boundary layers of all particles.
+    pub positions: &'a [Vector2<f64>],
+    pub normals: &'a [Vector2<f64>],
+    pub layers: &'a [u8],
+    /// Last step's pressure of every particle (the warm start, and the value a cut-off cluster keeps).
+    pub previous_pressure: &'a [f64],
+    /// Last step's ∇p of each fluid particle (the Laplacian's linear-consistency correction).
+    pub previous_gradient: &'a [Vector2<f64>],
+    pub body: Option<&'a RigidBody>,
+    pub body_start: usize,
+    pub basin_width: f64,
+    /// Last pressure responses to unit body accelerations along x and y (per particle; empty if none).
+    pub stored_responses: [&'a [f64]; 2],
+    /// Steps taken so far (a free body re-solves its responses every `added_mass_refresh` of them).
+    pub steps: u64,
+    /// A prescribed body estimates its added mass in this step.
+    pub estimate_added_mass: bool,
+    /// The free-surface repulsion is on (its reaction on the body counts with the pressure load).
+    pub repulsion_on: bool,
+}
+
+/// What the pressure pass produces.
+pub struct PressureOutcome {
+    /// Pressure of every particle (fluid, then boundary), Pa.
+    pub pressure: Vec<f64>,
+    /// Solver iterations of all solves of the step.
+    pub iterations: u64,
+    pub body: Option<BodyOutcome>,
+}
+
+/// The body's side of the pressure pass.
+pub struct BodyOutcome {
+    /// The fluid's load on the body (pressure with contact, viscous, torque).
+    pub load: BodyLoad,
+    /// The body's linear acceleration: for a free body from Newton's law, else the known one.
+    pub linear_acceleration: Vector2<f64>,
+    /// The added-mass matrix, when this step computed it (a free body, or an estimate).
+    pub added_mass: Option<Matrix2<f64>>,
+    /// New pressure responses (per particle) to unit accelerations along x and y, when re-solved.
+    pub responses: Option<[Vec<f64>; 2]>,
+}
+
+/// Assembles the Poisson system, solves it (BiCGSTAB, warm start from last step's pressure) and
+/// measures the load on the body.
+pub fn solve_pressure(
+    ctx: &StepContext,
+    inputs: &PressureInputs,
+    timings: &mut PassTimings,
+) -> Result<PressureOutcome, SimulationError> {
+    let nf = inputs.divergence.len();
+    let n = inputs.positions.len();
+    let numerics = ctx.numerics;
+    let (system, _, dirichlet_pressure) = timings.time(Pass::PressureAssembly, || {
+        let previous_gradient = numerics
+            .laplacian_correction
+            .then_some(inputs.previous_gradient);
+        let poisson = PoissonInputs {
+            fluid_count: nf,
+            particle_count: n,
+            fluid_neighbours: &inputs.neighbours.fluid,
+            boundary_neighbours: &inputs.neighbours.boundary,
+            dirichlet: &inputs.surface.free_surface,
+            divergence: inputs.divergence,
+            density: &inputs.surface.density,
+            rest_density: ctx.rest_density,
+            volume: ctx.volume,
+            eta_squared: ctx.eta_squared,
+            dt: ctx.dt,
+            density_invariance: numerics.density_invariance,
+            dirichlet_pressure: inputs.surface_pressure,
+            previous_gradient,
+        };
+        assemble_anchored(&poisson, inputs.previous_pressure)
+    });
+    let frame = inputs
+        .body
+        .map(|b| BodyFrame::new(b, inputs.positions, inputs.body_start, ctx.gravity));
+    let known_linear = frame
+        .as_ref()
+        .map_or(Vector2::zeros(), |f| f.known_acceleration());
+    let (solver, mut solution, mut iterations) = timings.time(Pass::PressureSolve, || {
+        let rhs = system.right_hand_side(nf, ctx.rest_density, true, |w| {
+            frame
+                .as_ref()
+                .map_or(ctx.gravity, |f| f.g_minus_a(w, known_linear))
+        });
+        let mut solution: Vec<f64> = system
+            .particle_of
+            .iter()
+            .map(|&p| inputs.previous_pressure[p as usize])
+            .collect();
+        let solver = PressureSolver::new(
+            &system,
+            inputs.positions,
+            inputs.basin_width,
+            ctx.kernels.search_radius(),
+            numerics,
+            ctx.time,
+        );
+        let iterations = solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)?;
+        Ok::<_, SimulationError>((solver, solution, iterations))
+    })?;
+    let body = match &frame {
+        Some(frame) => Some(timings.time(Pass::BodyLoad, || {
+            body_outcome(
+                ctx,
+                inputs,
+                &system,
+                &solver,
+                frame,
+                &mut solution,
+                &mut iterations,
+            )
+        })?),
+        None => None,
+    };
+    // Pressures back onto the particles.
+    let mut pressure = vec![0.0; n];
+    pressure[..nf].copy_from_slice(&dirichlet_pressure);
+    for (u, &p) in system.particle_of.iter().enumerate() {
+        pressure[p as usize] = solution[u];
+    }
+    Ok(PressureOutcome {
+        pressure,
+        iterations,
+        body,
+    })
+}
+
+/// The body's load from the solved field and, for a free body (or a prescribed body's estimate), the
+/// added-mass responses and Newton's law.
+///
+/// The pressure is affine in the body's acceleration a: p(a) = p(a₀) + (a − a₀)·(pₓ, p_y), with a₀ the
+/// acceleration of the first solve. Solve for the responses pₓ, p_y (warm-started) and close Newton's law
+/// (m + M) a = F(a₀) + M a₀ + m g implicitly, with M the added-mass matrix: stable at any mass ratio (no
+/// explicit-coupling instability). A free body re-solves the responses every
+/// `numerics.added_mass_refresh` steps and reuses them in between: they follow the wetted geometry,
+/// which a step changes by a fraction of dx, and enter only multiplied by a − a₀.
+fn body_outcome(
+    ctx: &StepContext,
+    inputs: &PressureInputs,
+    system: &PressureSystem,
+    solver: &PressureSolver,
+    frame: &BodyFrame,
+    solution: &mut [f64],
+    iterations: &mut u64,
+) -> Result<BodyOutcome, SimulationError> {
+    let b = frame.body;
+    let rho0 = ctx.rest_density;
+    let surface = BodySurface::new(inputs.layers, inputs.body_start, b.radius);
+    let prediction = inputs.prediction;
+    let viscous_force = if ctx.viscosity > 0.0 {
+        reaction_on_body(&prediction.viscous_from_body, rho0, ctx.volume)
+    } else {
+        Vector2::zeros()
+    };
+    // The repulsion of free-surface particles off the body, counted with the pressure.
+    let contact_force = if inputs.repulsion_on {
+        reaction_on_body(&prediction.contact_from_body, rho0, ctx.volume)
+    } else {
+        Vector2::zeros()
+    };
+    let known_linear = frame.known_acceleration();
+    let mut linear_acceleration = known_linear;
+    let free = b.motion == BodyMotion::Free;
+    let estimate = b.motion == BodyMotion::Prescribed && inputs.estimate_added_mass;
+    let mut added_mass = None;
+    let mut new_responses = None;
+    if free || estimate {
+        let refresh_every = ctx.numerics.added_mass_refresh.max(1) as u64;
+        let refresh = !free || inputs.steps % refresh_every == 0;
+        let mut responses = [Vec::new(), Vec::new()];
+        let mut response_forces = [Vector2::zeros(); 2];
+        for (axis, response) in responses.iter_mut().enumerate() {
+            let unit = if axis == 0 {
+                Vector2::new(1.0, 0.0)
+            } else {
+                Vector2::new(0.0, 1.0)
+            };
+            let body_start = inputs.body_start;
+            let gma = |w: usize| {
+                if w >= body_start {
+                    -unit
+                } else {
+                    Vector2::zeros()
+                }
+            };
+            let stored = inputs.stored_responses[axis];
+            // A prescribed body's first estimate starts from zero.
+            let mut x: Vec<f64> = system
+                .particle_of
+                .iter()
+                .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
+                .collect();
+            if refresh {
+                // A free body needs the responses only to close Newton's law (see
+                // `response_tolerance`); a prescribed body reports them as its added mass.
+                let tolerance = if free {
+                    ctx.numerics.response_tolerance
+                } else {
+                    ctx.numerics.ppe_tolerance
+                };
+                let rhs_axis = system.right_hand_side(inputs.divergence.len(), rho0, false, gma);
+                *iterations += solver.solve(&rhs_axis, &mut x, tolerance)?;
+            }
+            response_forces[axis] = surface.force(system, &x, inputs.normals, frame, rho0, &gma);
+            *response = x;
+        }
+        let base_force = surface.force(system, solution, inputs.normals, frame, rho0, &|w| {
+            frame.g_minus_a(w, known_linear)
+        });
+        let added = added_mass_from_responses(response_forces);
+        let system_matrix = Matrix2::identity() * b.mass + added;
+        let load = base_force
+            + added * known_linear
+            + viscous_force
+            + contact_force
+            + ctx.gravity * b.mass;
+        if free {
+            let a = system_matrix
+                .try_inverse()
+                .map(|inv| inv * load)
+                .ok_or_else(|| SimulationError::NonFinite {
+                    time: ctx.time,
+                    what: "singular body mass matrix".into(),
+                })?;
+            let change = a - known_linear;
+            for (u, value) in solution.iter_mut().enumerate() {
+                *value += change.x * responses[0][u] + change.y * responses[1][u];
+            }
+            linear_acceleration = a;
+        }
+        if refresh {
+            // Kept for the next warm start (and, for a prescribed body, the next estimate).
+            let n = inputs.positions.len();
+            let mut per_particle = [vec![0.0; n], vec![0.0; n]];
+            for (u, &p) in system.particle_of.iter().enumerate() {
+                per_particle[0][p as usize] = responses[0][u];
+                per_particle[1][p as usize] = responses[1][u];
+            }
+            new_responses = Some(per_particle);
+        }
+        added_mass = Some(added);
+    }
+    let pressure_load = surface.force(system, solution, inputs.normals, frame, rho0, &|w| {
+        frame.g_minus_a(w, linear_acceleration)
+    }) + contact_force;
+    let torque = if ctx.viscosity > 0.0 {
+        viscous_torque(
+            &prediction.viscous_from_body,
+            inputs.positions,
+            b.center,
+            rho0,
+            ctx.volume,
+        )
+    } else {
+        0.0
+    };
+    Ok(BodyOutcome {
+        load: BodyLoad {
+            pressure: pressure_load,
+            viscous: viscous_force,
+            torque,
+        },
+        linear_acceleration,
+        added_mass,
+        responses: new_responses,
+    })
+}

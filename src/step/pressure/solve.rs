@@ -1,0 +1,88 @@
+//! The linear solve of the pressure pass: BiCGSTAB with an ILU(0) (or Jacobi) preconditioner.
+
+use super::assembly::PressureSystem;
+use crate::error::SimulationError;
+use crate::scene::Numerics;
+use crate::solver::bicgstab;
+use crate::solver::block_ilu;
+use crate::solver::preconditioner::Preconditioner;
+use nalgebra::Vector2;
+
+/// The system's matrix with its preconditioner, built once a step and used for every right-hand side
+/// of it (the main solve and a body's two acceleration responses).
+pub struct PressureSolver<'a> {
+    system: &'a PressureSystem,
+    preconditioner: Preconditioner,
+    max_iterations: usize,
+    /// Start of the step, for the error message.
+    time: f64,
+}
+
+impl<'a> PressureSolver<'a> {
+    /// Builds the preconditioner. ILU(0) is factored in `numerics.ilu_blocks` vertical strips: the
+    /// unknowns within half a kernel support of a cut between strips are that cut's separator
+    /// (`solver::block_ilu`), so the strips' interiors are factored and swept in parallel, and the result
+    /// is the same for any thread count.
+    pub fn new(
+        system: &'a PressureSystem,
+        positions: &[Vector2<f64>],
+        basin_width: f64,
+        search_radius: f64,
+        numerics: &Numerics,
+        time: f64,
+    ) -> Self {
+        let strips = numerics.ilu_blocks;
+        let class_of_row: Vec<u32> = system
+            .particle_of
+            .iter()
+            .map(|&p| {
+                block_ilu::class_of(
+                    positions[p as usize].x,
+                    basin_width,
+                    strips,
+                    0.5 * search_radius,
+                )
+            })
+            .collect();
+        let preconditioner = Preconditioner::with_strips(
+            numerics.preconditioner,
+            &system.matrix,
+            &class_of_row,
+            strips,
+        );
+        Self {
+            system,
+            preconditioner,
+            max_iterations: numerics.ppe_max_iterations,
+            time,
+        }
+    }
+
+    /// Solves A x = `rhs` to the relative residual `tolerance`, warm-started from `x`; returns the
+    /// iterations. A solve that does not converge stops the step with its figures.
+    pub fn solve(
+        &self,
+        rhs: &[f64],
+        x: &mut [f64],
+        tolerance: f64,
+    ) -> Result<u64, SimulationError> {
+        let report = bicgstab::solve(
+            &self.system.matrix,
+            &self.preconditioner,
+            rhs,
+            x,
+            tolerance,
+            self.max_iterations,
+        );
+        if report.converged {
+            Ok(report.iterations as u64)
+        } else {
+            Err(SimulationError::PressureNotConverged {
+                time: self.time,
+                iterations: report.iterations,
+                residual: report.relative_residual,
+                tolerance,
+            })
+        }
+    }
+}
