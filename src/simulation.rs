@@ -7,15 +7,16 @@ use crate::particles::{ParticleKind, Particles, WallSide};
 use crate::rigid_body::{PrescribedKinematics, RigidBody};
 use crate::scene::{BodyMotion, Scene};
 use crate::solver::neighbour_search::{build_neighbour_lists, CellGrid, NeighbourLists};
-use crate::step::body::{advance_body, check_inside, place_body_particles};
-use crate::step::correction::{correct_velocities, move_particles, pressure_gradient};
+use crate::step::body::{check_inside, move_body, place_body_particles};
+use crate::step::context::numerical_viscosity;
+use crate::step::correction::{correct_velocities, move_particles, Correction};
 use crate::step::divergence::velocity_divergence;
-use crate::step::free_surface::{detect_free_surface, surface_pressure};
+use crate::step::free_surface::detect_free_surface;
 use crate::step::neighbours::find_neighbours;
 use crate::step::prediction::{predict_velocities, Repulsion};
-use crate::step::pressure::{solve_pressure, PressureInputs};
-use crate::step::safety::{push_out_of_body, reflect_at_walls};
-use crate::step::shifting::{shift_displacements, ShiftParameters};
+use crate::step::pressure::{solve_pressure, PressureInputs, PreviousStep};
+use crate::step::safety::apply_safety_net;
+use crate::step::shifting::{shift_particles, ShiftParameters};
 use crate::step::{Pass, PassTimings, StepContext};
 use crate::sync_grid::SyncGrid;
 use crate::worker_pool::WorkerPool;
@@ -55,6 +56,40 @@ pub struct SimulationState {
     pub particles_reflected: u64,
 }
 
+impl SimulationState {
+    /// What the pressure pass reads of this state, the start of a step.
+    fn previous_step(&self) -> PreviousStep<'_> {
+        PreviousStep {
+            normals: &self.particles.normal,
+            layers: &self.particles.layer,
+            pressure: &self.particles.pressure,
+            gradient: &self.pressure_gradient,
+            body: self.body.as_ref(),
+            body_start: self.particles.body_start,
+            responses: [&self.response_x, &self.response_y],
+            steps: self.steps,
+        }
+    }
+
+    /// The end of a step of length `dt`: what the next step reads, and the counters.
+    fn record_step(
+        &mut self,
+        dt: f64,
+        free_surface: Vec<bool>,
+        corrected: Correction,
+        iterations: u64,
+    ) {
+        self.free_surface = free_surface;
+        self.pressure_gradient = corrected.gradient;
+        self.max_acceleration = corrected.max_acceleration;
+        self.time += dt;
+        self.steps += 1;
+        self.last_dt = dt;
+        self.last_ppe_iterations = iterations;
+        self.ppe_iterations_total += iterations;
+    }
+}
+
 /// What one `advance_to` did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AdvanceReport {
@@ -72,7 +107,6 @@ pub struct Simulation {
     h: f64,
     dx: f64,
     volume: f64,
-    gravity: Vector2<f64>,
     /// Height of the highest fluid at t = 0, for the gravity-wave speed in the time-step limit.
     initial_fluid_height: f64,
     /// Σⱼ Wᵢⱼ over the initial square lattice, 1/m² (see [`crate::kernel::SmoothingKernel::lattice_sum`]):
@@ -161,7 +195,6 @@ impl Simulation {
             particles_reflected: 0,
         };
         Ok(Self {
-            gravity: Vector2::new(0.0, -scene.fluid.gravity),
             scene,
             kernels,
             h,
@@ -345,9 +378,7 @@ impl Simulation {
 
     /// The numerical viscosity between fluid particles, ν_a = α h √(g H₀) (`numerics.artificial_viscosity`).
     pub fn artificial_viscosity(&self) -> f64 {
-        self.scene.numerics.artificial_viscosity
-            * self.h
-            * (self.scene.fluid.gravity * self.initial_fluid_height).sqrt()
+        numerical_viscosity(&self.scene, self.h, self.initial_fluid_height)
     }
 
     /// Advances to exactly `t_target` in as many sub-steps as the stability limits need. On error the state
@@ -422,163 +453,94 @@ impl Simulation {
 
     /// One step: the passes of [`crate::step`] in order, each timed in [`Self::pass_timings`].
     fn step_in_pool(&mut self, dt: f64) -> Result<(), SimulationError> {
-        let numerics = &self.scene.numerics;
-        let width = self.scene.basin.width;
-        let ctx = StepContext {
-            kernels: &self.kernels,
-            numerics,
-            rest_density: self.scene.fluid.density,
-            viscosity: self.scene.fluid.viscosity,
-            fluid_viscosity: self.scene.fluid.viscosity + self.artificial_viscosity(),
-            gravity: self.gravity,
-            dx: self.dx,
-            h: self.h,
-            volume: self.volume,
-            eta_squared: 0.01 * self.h * self.h,
+        let ctx = StepContext::new(
+            &self.scene,
+            &self.kernels,
+            self.initial_fluid_height,
             dt,
-            time: self.state.time,
-        };
+            self.state.time,
+        );
+        let (numerics, width) = (ctx.numerics, self.scene.basin.width);
         let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx);
         let shift = self.shift_parameters(dt);
-        let timings = &mut self.timings;
-        let st = &mut self.state;
+        let lattice_sum = self.lattice_sum;
+        let estimate_added_mass = self.estimate_added_mass_now;
+        let (timings, st) = (&mut self.timings, &mut self.state);
         let p = &st.particles;
         let (nf, body_start) = (p.fluid_count, p.body_start);
         let positions = p.position.clone();
+        let previous = st.previous_step();
 
-        // 1–4. Neighbours, free surface, prediction u* = u + Δt (g + ν∇²u + repulsion), ∇·u*.
+        // 1. Neighbours of the start-of-step positions.
         let nl = timings.time(Pass::Neighbours, || {
             find_neighbours(ctx.kernels, &positions, nf)
         });
-        let (surface, surface_p) = timings.time(Pass::FreeSurface, || {
-            let surface = detect_free_surface(&ctx, &nl.fluid, nf, self.lattice_sum);
-            let surface_p = if numerics.surface_pressure_offset {
-                let gradient = &st.pressure_gradient;
-                surface_pressure(
-                    &nl.fluid,
-                    &surface.free_surface,
-                    gradient,
-                    ctx.volume,
-                    0.5 * ctx.dx,
-                )
-            } else {
-                vec![0.0; nf]
-            };
-            (surface, surface_p)
+        // 2. The free surface (∇·r below a threshold) and its given pressure.
+        let surface = timings.time(Pass::FreeSurface, || {
+            detect_free_surface(&ctx, &nl.fluid, lattice_sum, previous.gradient)
         });
+        // 3. Prediction u* = u + Δt (g + ν∇²u + repulsion).
         let prediction = timings.time(Pass::Prediction, || {
             let free = &surface.free_surface;
             predict_velocities(&ctx, &nl.fluid, &p.velocity, free, &repulsion, body_start)
         });
+        // 4. Its divergence, the source of the pressure Poisson equation.
         let divergence = timings.time(Pass::Divergence, || {
             velocity_divergence(&nl.fluid, &prediction.velocity, ctx.volume, nf)
         });
-
-        // 5. Pressure: ∇²p = ρ₀ ∇·u*/Δt, ∂p/∂n = ρ₀ (g − a)·n, and the body's load.
+        // 5. Pressure: ∇·(∇p/ρ₀) = ∇·u*/Δt with p given on the surface, ∂p/∂n = ρ₀ (g − a)·n on walls and
+        // body, and the body's load (a free body's acceleration from Newton's law with its added mass).
         let inputs = PressureInputs {
             neighbours: &nl,
             surface: &surface,
-            surface_pressure: &surface_p,
             divergence: &divergence,
             prediction: &prediction,
             positions: &positions,
-            normals: &p.normal,
-            layers: &p.layer,
-            previous_pressure: &p.pressure,
-            previous_gradient: &st.pressure_gradient,
-            body: st.body.as_ref(),
-            body_start,
+            previous,
             basin_width: width,
-            stored_responses: [&st.response_x, &st.response_y],
-            steps: st.steps,
-            estimate_added_mass: self.estimate_added_mass_now,
+            estimate_added_mass,
             repulsion_on: repulsion.is_on(),
         };
         let outcome = solve_pressure(&ctx, &inputs, timings)?;
-
-        // 6. Correction u = u* − Δt ∇p/ρ₀ and move x += Δt u.
-        let (grad_p, corrected) = timings.time(Pass::Correction, || {
-            let grad_p = pressure_gradient(
-                numerics.pressure_gradient,
-                &nl.fluid,
-                &outcome.pressure,
-                ctx.volume,
-                nf,
-            );
-            let corrected = correct_velocities(
-                &prediction.velocity,
-                &grad_p,
-                &p.velocity,
-                dt,
-                ctx.rest_density,
-            );
-            (grad_p, corrected)
+        // 6. Correction u = u* − Δt ∇p/ρ₀, and the move x += Δt u.
+        let corrected = timings.time(Pass::Correction, || {
+            let (u_star, u) = (&prediction.velocity, &p.velocity[..nf]);
+            correct_velocities(&ctx, &nl.fluid, &outcome.pressure, u_star, u)
         });
         let particles = &mut st.particles;
         particles.velocity[..nf].copy_from_slice(&corrected.velocity);
         move_particles(&mut particles.position[..nf], &corrected.velocity, dt);
         particles.pressure = outcome.pressure;
-        st.pressure_gradient = grad_p;
-
         // 7. The body moves with its acceleration and carries its particles.
-        if let (Some(b), Some(body_outcome)) = (st.body.as_mut(), outcome.body) {
+        if let (Some(b), Some(body)) = (st.body.as_mut(), outcome.body) {
             timings.time(Pass::Body, || {
-                if let Some(m) = body_outcome.added_mass {
-                    b.added_mass = [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]];
-                }
-                if let Some([rx, ry]) = body_outcome.responses {
-                    st.response_x = rx;
-                    st.response_y = ry;
-                }
-                let load = body_outcome.load;
-                advance_body(
-                    b,
-                    body_outcome.linear_acceleration,
-                    load.torque,
-                    ctx.time,
-                    dt,
-                );
-                place_body_particles(b, particles);
-                st.body_load = load;
-                check_inside(b.center, b.radius, width, ctx.time + dt)
+                move_body(b, particles, &body, ctx.time, dt, width)
             })?;
+            if let Some([rx, ry]) = body.responses {
+                (st.response_x, st.response_y) = (rx, ry);
+            }
+            st.body_load = body.load;
         }
-
-        // 8. Shifting.
+        // 8. Shifting, which keeps the particles evenly spread.
         if numerics.shifting && numerics.shifting_coefficient > 0.0 {
             timings.time(Pass::Shifting, || {
-                let near = &surface.near_surface;
-                let shifts = shift_displacements(
+                let (x, u) = (&mut particles.position, &particles.velocity);
+                shift_particles(
                     &shift,
                     &ctx.kernels.smoothing,
                     &nl.fluid,
-                    &particles.position,
-                    &particles.velocity,
-                    near,
-                    nf,
-                );
-                for (x, s) in particles.position.iter_mut().zip(&shifts) {
-                    *x += s;
-                }
+                    x,
+                    u,
+                    &surface.near_surface,
+                )
             });
         }
-
-        // 9. Safety net at the walls and the body, and sanity.
-        timings.time(Pass::Safety, || {
+        // 9. The safety net: particles back inside the walls and outside the body.
+        st.particles_reflected += timings.time(Pass::Safety, || {
             let (x, u) = (&mut particles.position[..nf], &mut particles.velocity[..nf]);
-            st.particles_reflected += reflect_at_walls(x, u, width, ctx.time + dt)?;
-            if let Some(b) = st.body.as_ref() {
-                st.particles_reflected += push_out_of_body(b, x, u, b.radius + 0.25 * ctx.dx);
-            }
-            Ok::<_, SimulationError>(())
+            apply_safety_net(st.body.as_ref(), x, u, width, ctx.dx, ctx.time + dt)
         })?;
-        st.free_surface = surface.free_surface;
-        st.max_acceleration = corrected.max_acceleration;
-        st.time = ctx.time + dt;
-        st.steps += 1;
-        st.last_dt = dt;
-        st.last_ppe_iterations = outcome.iterations;
-        st.ppe_iterations_total += outcome.iterations;
+        st.record_step(dt, surface.free_surface, corrected, outcome.iterations);
         Ok(())
     }
 

@@ -1,5 +1,6 @@
 //! Pass 7: the rigid body's motion over the step, and its particles carried with it.
 
+use super::pressure::BodyOutcome;
 use crate::error::SimulationError;
 use crate::particles::Particles;
 use crate::rigid_body::RigidBody;
@@ -82,4 +83,28 @@ pub fn check_inside(
         }),
         None => Ok(()),
     }
+}
+
+/// The body pass: takes over the added mass of the pressure pass, advances the body, carries its
+/// particles and checks it is still inside the basin (walls at 0 and `width`, floor at 0).
+pub fn move_body(
+    body: &mut RigidBody,
+    particles: &mut Particles,
+    outcome: &BodyOutcome,
+    time: f64,
+    dt: f64,
+    width: f64,
+) -> Result<(), SimulationError> {
+    if let Some(m) = outcome.added_mass {
+        body.added_mass = [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]];
+    }
+    advance_body(
+        body,
+        outcome.linear_acceleration,
+        outcome.load.torque,
+        time,
+        dt,
+    );
+    place_body_particles(body, particles);
+    check_inside(body.center, body.radius, width, time + dt)
 }

@@ -1,7 +1,7 @@
 //! The constants a step's passes share.
 
 use crate::kernel::KernelPair;
-use crate::scene::Numerics;
+use crate::scene::{Numerics, Scene};
 use nalgebra::Vector2;
 
 /// What every pass of one step may read: the fluid's constants, the discretisation and Δt.
@@ -29,4 +29,40 @@ pub struct StepContext<'a> {
     pub dt: f64,
     /// Time at the start of the step, s (for error messages).
     pub time: f64,
+}
+
+impl<'a> StepContext<'a> {
+    /// The constants of a step of length `dt` from `time` in `scene` (its spacing already fitted to the
+    /// basin), whose water stood `initial_fluid_height` high at t = 0.
+    pub fn new(
+        scene: &'a Scene,
+        kernels: &'a KernelPair,
+        initial_fluid_height: f64,
+        dt: f64,
+        time: f64,
+    ) -> Self {
+        let dx = scene.numerics.dx;
+        let h = scene.numerics.h_over_dx * dx;
+        let viscosity = scene.fluid.viscosity;
+        Self {
+            kernels,
+            numerics: &scene.numerics,
+            rest_density: scene.fluid.density,
+            viscosity,
+            fluid_viscosity: viscosity + numerical_viscosity(scene, h, initial_fluid_height),
+            gravity: Vector2::new(0.0, -scene.fluid.gravity),
+            dx,
+            h,
+            volume: dx * dx,
+            eta_squared: 0.01 * h * h,
+            dt,
+            time,
+        }
+    }
+}
+
+/// The numerical viscosity between fluid particles, ν_a = α h √(g H₀) (`numerics.artificial_viscosity`
+/// α, the initial water height H₀): it damps grid-scale shear modes at the surface corners.
+pub fn numerical_viscosity(scene: &Scene, h: f64, initial_fluid_height: f64) -> f64 {
+    scene.numerics.artificial_viscosity * h * (scene.fluid.gravity * initial_fluid_height).sqrt()
 }

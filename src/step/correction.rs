@@ -1,6 +1,7 @@
 //! Pass 6: the correction uⁿ⁺¹ = u* − Δt ∇p/ρ₀ and the move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹, with the pressure
 //! gradient of the monotone-derivative kernel W̃.
 
+use super::StepContext;
 use crate::scene::PressureGradient;
 use crate::solver::neighbour_search::NeighbourLists;
 use nalgebra::{Matrix2, Vector2};
@@ -54,22 +55,28 @@ pub fn pressure_gradient(
 
 /// The corrected velocities of the fluid particles.
 pub struct Correction {
+    /// ∇pᵢ of each fluid particle (kept for the next step's surface pressure and Laplacian correction).
+    pub gradient: Vec<Vector2<f64>>,
     /// uⁿ⁺¹ᵢ = u*ᵢ − Δt ∇pᵢ / ρ₀.
     pub velocity: Vec<Vector2<f64>>,
     /// maxᵢ |uⁿ⁺¹ᵢ − uⁿᵢ| / Δt, for the next step's time-step limit.
     pub max_acceleration: f64,
 }
 
-/// uⁿ⁺¹ᵢ = u*ᵢ − Δt ∇pᵢ / ρ₀ for the fluid particles (the projection of Chorin 1968 as in Cummins &
-/// Rudman 1999), and the largest acceleration over the step.
+/// ∇p ([`pressure_gradient`] in the scene's form) and uⁿ⁺¹ᵢ = u*ᵢ − Δt ∇pᵢ / ρ₀ for the fluid particles
+/// (the projection of Chorin 1968 as in Cummins & Rudman 1999), and the largest acceleration over the
+/// step. `old_velocity` holds the fluid particles' uⁿ.
 pub fn correct_velocities(
+    ctx: &StepContext,
+    neighbours: &NeighbourLists,
+    pressure: &[f64],
     predicted: &[Vector2<f64>],
-    gradient: &[Vector2<f64>],
     old_velocity: &[Vector2<f64>],
-    dt: f64,
-    rest_density: f64,
 ) -> Correction {
-    let nf = gradient.len();
+    let nf = old_velocity.len();
+    let (dt, rest_density) = (ctx.dt, ctx.rest_density);
+    let form = ctx.numerics.pressure_gradient;
+    let gradient = pressure_gradient(form, neighbours, pressure, ctx.volume, nf);
     let velocity: Vec<Vector2<f64>> = (0..nf)
         .into_par_iter()
         .map(|i| predicted[i] - gradient[i] * (dt / rest_density))
@@ -79,6 +86,7 @@ pub fn correct_velocities(
         .map(|i| (velocity[i] - old_velocity[i]).norm() / dt)
         .reduce(|| 0.0, f64::max);
     Correction {
+        gradient,
         velocity,
         max_acceleration,
     }

@@ -18,20 +18,24 @@ pub struct SurfaceDetection {
     /// ∇·r below the threshold plus [`NEAR_SURFACE_MARGIN`].
     pub near_surface: Vec<bool>,
     /// The summation density ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W, or ρ₀ near the surface (the density-invariant source
-    /// is left out where the support is cut); empty unless `with_density`.
+    /// is left out where the support is cut); empty unless the density-invariant source is on.
     pub density: Vec<f64>,
+    /// The given pressure of each free-surface particle (see [`surface_pressure`]; zero elsewhere, and
+    /// everywhere without `numerics.surface_pressure_offset`).
+    pub pressure: Vec<f64>,
 }
 
 /// Detects the free surface as ∇·rᵢ < `numerics.free_surface_threshold` (Lee et al. 2008, J. Comput.
 /// Phys. 227:8417) and, when the density-invariant source is on, measures the summation density
 /// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / `lattice_sum` (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
-/// exactly.
+/// exactly. The surface particles' pressure comes from `previous_gradient`, last step's ∇p.
 pub fn detect_free_surface(
     ctx: &StepContext,
     neighbours: &NeighbourLists,
-    fluid_count: usize,
     lattice_sum: f64,
+    previous_gradient: &[Vector2<f64>],
 ) -> SurfaceDetection {
+    let fluid_count = previous_gradient.len();
     let threshold = ctx.numerics.free_surface_threshold;
     let near_threshold = threshold + NEAR_SURFACE_MARGIN;
     let self_weight = ctx.kernels.smoothing.value(0.0);
@@ -56,11 +60,25 @@ pub fn detect_free_surface(
             (rho, div_r)
         })
         .unzip();
+    let free_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold).collect();
+    let pressure = if ctx.numerics.surface_pressure_offset {
+        let half_dx = 0.5 * ctx.dx;
+        surface_pressure(
+            neighbours,
+            &free_surface,
+            previous_gradient,
+            volume,
+            half_dx,
+        )
+    } else {
+        vec![0.0; fluid_count]
+    };
     SurfaceDetection {
-        free_surface: divergence_r.iter().map(|&d| d < threshold).collect(),
         near_surface: divergence_r.iter().map(|&d| d < near_threshold).collect(),
+        free_surface,
         density: if with_density { density } else { Vec::new() },
         divergence_r,
+        pressure,
     }
 }
 

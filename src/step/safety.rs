@@ -71,3 +71,20 @@ pub fn push_out_of_body(
     }
     count
 }
+
+/// The whole safety net of a step: [`reflect_at_walls`], then [`push_out_of_body`] to a quarter dx
+/// outside its surface. Returns how many particles were put back.
+pub fn apply_safety_net(
+    body: Option<&RigidBody>,
+    positions: &mut [Vector2<f64>],
+    velocities: &mut [Vector2<f64>],
+    width: f64,
+    dx: f64,
+    time: f64,
+) -> Result<u64, SimulationError> {
+    let mut count = reflect_at_walls(positions, velocities, width, time)?;
+    if let Some(b) = body {
+        count += push_out_of_body(b, positions, velocities, b.radius + 0.25 * dx);
+    }
+    Ok(count)
+}

@@ -74,3 +74,27 @@ pub fn shift_displacements(
         })
         .collect()
 }
+
+/// Moves the fluid particles by their shift: xᵢ += δrᵢ ([`shift_displacements`]).
+pub fn shift_particles(
+    params: &ShiftParameters,
+    kernel: &SmoothingKernel,
+    neighbours: &NeighbourLists,
+    positions: &mut [Vector2<f64>],
+    velocity: &[Vector2<f64>],
+    near_surface: &[bool],
+) {
+    let nf = near_surface.len();
+    let shifts = shift_displacements(
+        params,
+        kernel,
+        neighbours,
+        positions,
+        velocity,
+        near_surface,
+        nf,
+    );
+    for (x, s) in positions.iter_mut().zip(&shifts) {
+        *x += s;
+    }
+}

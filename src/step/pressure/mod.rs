@@ -21,30 +21,35 @@ use boundary_rows::BodyFrame;
 use nalgebra::{Matrix2, Vector2};
 use solve::PressureSolver;
 
+/// What the pressure pass reads of the state at the start of the step.
+#[derive(Clone, Copy)]
+pub struct PreviousStep<'a> {
+    /// Normals and boundary layers of all particles.
+    pub normals: &'a [Vector2<f64>],
+    pub layers: &'a [u8],
+    /// Last step's pressure of every particle (the warm start, and the value a cut-off cluster keeps).
+    pub pressure: &'a [f64],
+    /// Last step's ∇p of each fluid particle (the Laplacian's linear-consistency correction).
+    pub gradient: &'a [Vector2<f64>],
+    pub body: Option<&'a RigidBody>,
+    pub body_start: usize,
+    /// Last pressure responses to unit body accelerations along x and y (per particle; empty if none).
+    pub responses: [&'a [f64]; 2],
+    /// Steps taken so far (a free body re-solves its responses every `added_mass_refresh` of them).
+    pub steps: u64,
+}
+
 /// What the pressure pass reads besides the step's constants.
 pub struct PressureInputs<'a> {
     pub neighbours: &'a Neighbours,
     pub surface: &'a SurfaceDetection,
-    /// The given pressure of each free-surface particle (zero elsewhere).
-    pub surface_pressure: &'a [f64],
     /// ∇·u* of each fluid particle.
     pub divergence: &'a [f64],
     pub prediction: &'a Prediction,
-    /// Start-of-step positions, normals and boundary layers of all particles.
+    /// Start-of-step positions of all particles.
     pub positions: &'a [Vector2<f64>],
-    pub normals: &'a [Vector2<f64>],
-    pub layers: &'a [u8],
-    /// Last step's pressure of every particle (the warm start, and the value a cut-off cluster keeps).
-    pub previous_pressure: &'a [f64],
-    /// Last step's ∇p of each fluid particle (the Laplacian's linear-consistency correction).
-    pub previous_gradient: &'a [Vector2<f64>],
-    pub body: Option<&'a RigidBody>,
-    pub body_start: usize,
+    pub previous: PreviousStep<'a>,
     pub basin_width: f64,
-    /// Last pressure responses to unit body accelerations along x and y (per particle; empty if none).
-    pub stored_responses: [&'a [f64]; 2],
-    /// Steps taken so far (a free body re-solves its responses every `added_mass_refresh` of them).
-    pub steps: u64,
     /// A prescribed body estimates its added mass in this step.
     pub estimate_added_mass: bool,
     /// The free-surface repulsion is on (its reaction on the body counts with the pressure load).
@@ -85,7 +90,7 @@ pub fn solve_pressure(
     let (system, _, dirichlet_pressure) = timings.time(Pass::PressureAssembly, || {
         let previous_gradient = numerics
             .laplacian_correction
-            .then_some(inputs.previous_gradient);
+            .then_some(inputs.previous.gradient);
         let poisson = PoissonInputs {
             fluid_count: nf,
             particle_count: n,
@@ -99,14 +104,15 @@ pub fn solve_pressure(
             eta_squared: ctx.eta_squared,
             dt: ctx.dt,
             density_invariance: numerics.density_invariance,
-            dirichlet_pressure: inputs.surface_pressure,
+            dirichlet_pressure: &inputs.surface.pressure,
             previous_gradient,
         };
-        assemble_anchored(&poisson, inputs.previous_pressure)
+        assemble_anchored(&poisson, inputs.previous.pressure)
     });
-    let frame = inputs
+    let previous = inputs.previous;
+    let frame = previous
         .body
-        .map(|b| BodyFrame::new(b, inputs.positions, inputs.body_start, ctx.gravity));
+        .map(|b| BodyFrame::new(b, inputs.positions, previous.body_start, ctx.gravity));
     let known_linear = frame
         .as_ref()
         .map_or(Vector2::zeros(), |f| f.known_acceleration());
@@ -119,7 +125,7 @@ pub fn solve_pressure(
         let mut solution: Vec<f64> = system
             .particle_of
             .iter()
-            .map(|&p| inputs.previous_pressure[p as usize])
+            .map(|&p| inputs.previous.pressure[p as usize])
             .collect();
         let solver = PressureSolver::new(
             &system,
@@ -134,15 +140,15 @@ pub fn solve_pressure(
     })?;
     let body = match &frame {
         Some(frame) => Some(timings.time(Pass::BodyLoad, || {
-            body_outcome(
+            let coupling = BodyCoupling {
                 ctx,
                 inputs,
-                &system,
-                &solver,
+                system: &system,
+                solver: &solver,
                 frame,
-                &mut solution,
-                &mut iterations,
-            )
+                surface: BodySurface::new(previous.layers, previous.body_start, frame.body.radius),
+            };
+            body_outcome(&coupling, &mut solution, &mut iterations)
         })?),
         None => None,
     };
@@ -164,31 +170,26 @@ pub fn solve_pressure(
 ///
 /// The pressure is affine in the body's acceleration a: p(a) = p(a₀) + (a − a₀)·(pₓ, p_y), with a₀ the
 /// acceleration of the first solve. Solve for the responses pₓ, p_y (warm-started) and close Newton's law
-/// (m + M) a = F(a₀) + M a₀ + m g implicitly, with M the added-mass matrix: stable at any mass ratio (no
-/// explicit-coupling instability). A free body re-solves the responses every
+/// (m + M) a = F(a₀) + M a₀ + F_visc + F_contact + m g implicitly, with M the added-mass matrix: stable
+/// at any mass ratio (no explicit-coupling instability). A free body re-solves the responses every
 /// `numerics.added_mass_refresh` steps and reuses them in between: they follow the wetted geometry,
 /// which a step changes by a fraction of dx, and enter only multiplied by a − a₀.
 fn body_outcome(
-    ctx: &StepContext,
-    inputs: &PressureInputs,
-    system: &PressureSystem,
-    solver: &PressureSolver,
-    frame: &BodyFrame,
+    coupling: &BodyCoupling,
     solution: &mut [f64],
     iterations: &mut u64,
 ) -> Result<BodyOutcome, SimulationError> {
+    let (ctx, inputs, frame) = (coupling.ctx, coupling.inputs, coupling.frame);
     let b = frame.body;
-    let rho0 = ctx.rest_density;
-    let surface = BodySurface::new(inputs.layers, inputs.body_start, b.radius);
     let prediction = inputs.prediction;
     let viscous_force = if ctx.viscosity > 0.0 {
-        reaction_on_body(&prediction.viscous_from_body, rho0, ctx.volume)
+        reaction_on_body(&prediction.viscous_from_body, ctx.rest_density, ctx.volume)
     } else {
         Vector2::zeros()
     };
     // The repulsion of free-surface particles off the body, counted with the pressure.
     let contact_force = if inputs.repulsion_on {
-        reaction_on_body(&prediction.contact_from_body, rho0, ctx.volume)
+        reaction_on_body(&prediction.contact_from_body, ctx.rest_density, ctx.volume)
     } else {
         Vector2::zeros()
     };
@@ -200,56 +201,17 @@ fn body_outcome(
     let mut new_responses = None;
     if free || estimate {
         let refresh_every = ctx.numerics.added_mass_refresh.max(1) as u64;
-        let refresh = !free || inputs.steps % refresh_every == 0;
-        let mut responses = [Vec::new(), Vec::new()];
-        let mut response_forces = [Vector2::zeros(); 2];
-        for (axis, response) in responses.iter_mut().enumerate() {
-            let unit = if axis == 0 {
-                Vector2::new(1.0, 0.0)
-            } else {
-                Vector2::new(0.0, 1.0)
-            };
-            let body_start = inputs.body_start;
-            let gma = |w: usize| {
-                if w >= body_start {
-                    -unit
-                } else {
-                    Vector2::zeros()
-                }
-            };
-            let stored = inputs.stored_responses[axis];
-            // A prescribed body's first estimate starts from zero.
-            let mut x: Vec<f64> = system
-                .particle_of
-                .iter()
-                .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
-                .collect();
-            if refresh {
-                // A free body needs the responses only to close Newton's law (see
-                // `response_tolerance`); a prescribed body reports them as its added mass.
-                let tolerance = if free {
-                    ctx.numerics.response_tolerance
-                } else {
-                    ctx.numerics.ppe_tolerance
-                };
-                let rhs_axis = system.right_hand_side(inputs.divergence.len(), rho0, false, gma);
-                *iterations += solver.solve(&rhs_axis, &mut x, tolerance)?;
-            }
-            response_forces[axis] = surface.force(system, &x, inputs.normals, frame, rho0, &gma);
-            *response = x;
-        }
-        let base_force = surface.force(system, solution, inputs.normals, frame, rho0, &|w| {
-            frame.g_minus_a(w, known_linear)
-        });
+        let refresh = !free || inputs.previous.steps % refresh_every == 0;
+        let (responses, response_forces) = coupling.responses(refresh, free, iterations)?;
+        let base_force = coupling.force(solution, &|w| frame.g_minus_a(w, known_linear));
         let added = added_mass_from_responses(response_forces);
-        let system_matrix = Matrix2::identity() * b.mass + added;
-        let load = base_force
-            + added * known_linear
-            + viscous_force
-            + contact_force
-            + ctx.gravity * b.mass;
         if free {
-            let a = system_matrix
+            let load = base_force
+                + added * known_linear
+                + viscous_force
+                + contact_force
+                + ctx.gravity * b.mass;
+            let a = (Matrix2::identity() * b.mass + added)
                 .try_inverse()
                 .map(|inv| inv * load)
                 .ok_or_else(|| SimulationError::NonFinite {
@@ -264,26 +226,21 @@ fn body_outcome(
         }
         if refresh {
             // Kept for the next warm start (and, for a prescribed body, the next estimate).
-            let n = inputs.positions.len();
-            let mut per_particle = [vec![0.0; n], vec![0.0; n]];
-            for (u, &p) in system.particle_of.iter().enumerate() {
-                per_particle[0][p as usize] = responses[0][u];
-                per_particle[1][p as usize] = responses[1][u];
-            }
-            new_responses = Some(per_particle);
+            new_responses = Some(responses.map(|r| coupling.per_particle(&r)));
         }
         added_mass = Some(added);
     }
-    let pressure_load = surface.force(system, solution, inputs.normals, frame, rho0, &|w| {
-        frame.g_minus_a(w, linear_acceleration)
-    }) + contact_force;
+    let pressure_load =
+        coupling.force(solution, &|w| frame.g_minus_a(w, linear_acceleration)) + contact_force;
     let torque = if ctx.viscosity > 0.0 {
+        let (rho0, volume) = (ctx.rest_density, ctx.volume);
+        let positions = inputs.positions;
         viscous_torque(
             &prediction.viscous_from_body,
-            inputs.positions,
+            positions,
             b.center,
             rho0,
-            ctx.volume,
+            volume,
         )
     } else {
         0.0
@@ -298,4 +255,81 @@ fn body_outcome(
         added_mass,
         responses: new_responses,
     })
+}
+
+/// What the body's side of the pressure pass works with: the step, the system and its solver, the body.
+struct BodyCoupling<'a> {
+    ctx: &'a StepContext<'a>,
+    inputs: &'a PressureInputs<'a>,
+    system: &'a PressureSystem,
+    solver: &'a PressureSolver<'a>,
+    frame: &'a BodyFrame<'a>,
+    surface: BodySurface,
+}
+
+impl BodyCoupling<'_> {
+    /// The body's load −∮ p n dΓ from `field` (one value per unknown), solved with g − a_w = `gma(w)`.
+    fn force(&self, field: &[f64], gma: &dyn Fn(usize) -> Vector2<f64>) -> Vector2<f64> {
+        let normals = self.inputs.previous.normals;
+        let rho0 = self.ctx.rest_density;
+        self.surface
+            .force(self.system, field, normals, self.frame, rho0, gma)
+    }
+
+    /// The pressure responses pₓ, p_y to unit body accelerations along x and y (their rows carry
+    /// g − a_w = −e on the body and nothing else), warm-started from the stored ones and re-solved when
+    /// `refresh`, and the forces they put on the body.
+    fn responses(
+        &self,
+        refresh: bool,
+        free: bool,
+        iterations: &mut u64,
+    ) -> Result<([Vec<f64>; 2], [Vector2<f64>; 2]), SimulationError> {
+        let (ctx, inputs) = (self.ctx, self.inputs);
+        let body_start = inputs.previous.body_start;
+        let mut responses = [Vec::new(), Vec::new()];
+        let mut forces = [Vector2::zeros(); 2];
+        for (axis, response) in responses.iter_mut().enumerate() {
+            let mut unit = Vector2::zeros();
+            unit[axis] = 1.0;
+            let gma = |w: usize| {
+                if w >= body_start {
+                    -unit
+                } else {
+                    Vector2::zeros()
+                }
+            };
+            // A prescribed body's first estimate starts from zero.
+            let stored = inputs.previous.responses[axis];
+            let mut x: Vec<f64> = (self.system.particle_of.iter())
+                .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
+                .collect();
+            if refresh {
+                // A free body needs the responses only to close Newton's law (see
+                // `response_tolerance`); a prescribed body reports them as its added mass.
+                let tolerance = if free {
+                    ctx.numerics.response_tolerance
+                } else {
+                    ctx.numerics.ppe_tolerance
+                };
+                let nf = inputs.divergence.len();
+                let rhs = self
+                    .system
+                    .right_hand_side(nf, ctx.rest_density, false, gma);
+                *iterations += self.solver.solve(&rhs, &mut x, tolerance)?;
+            }
+            forces[axis] = self.force(&x, &gma);
+            *response = x;
+        }
+        Ok((responses, forces))
+    }
+
+    /// A field of one value per unknown as one value per particle (zero where not an unknown).
+    fn per_particle(&self, field: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.inputs.positions.len()];
+        for (u, &p) in self.system.particle_of.iter().enumerate() {
+            out[p as usize] = field[u];
+        }
+        out
+    }
 }
