@@ -16,7 +16,7 @@ use crate::step::neighbours::find_neighbours;
 use crate::step::prediction::{predict_velocities, Repulsion};
 use crate::step::pressure::{solve_pressure, PressureInputs, PreviousStep};
 use crate::step::safety::apply_safety_net;
-use crate::step::shifting::{shift_particles, ShiftParameters};
+use crate::step::shifting::shift_particles;
 use crate::step::{Pass, PassTimings, StepContext};
 use crate::sync_grid::SyncGrid;
 use crate::worker_pool::WorkerPool;
@@ -106,7 +106,6 @@ pub struct Simulation {
     kernels: KernelPair,
     h: f64,
     dx: f64,
-    volume: f64,
     /// Height of the highest fluid at t = 0, for the gravity-wave speed in the time-step limit.
     initial_fluid_height: f64,
     /// Σⱼ Wᵢⱼ over the initial square lattice, 1/m² (see [`crate::kernel::SmoothingKernel::lattice_sum`]):
@@ -199,7 +198,6 @@ impl Simulation {
             kernels,
             h,
             dx,
-            volume: dx * dx,
             initial_fluid_height,
             lattice_sum,
             state,
@@ -457,13 +455,12 @@ impl Simulation {
             &self.scene,
             &self.kernels,
             self.initial_fluid_height,
+            self.lattice_sum,
             dt,
             self.state.time,
         );
         let (numerics, width) = (ctx.numerics, self.scene.basin.width);
         let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx);
-        let shift = self.shift_parameters(dt);
-        let lattice_sum = self.lattice_sum;
         let estimate_added_mass = self.estimate_added_mass_now;
         let (timings, st) = (&mut self.timings, &mut self.state);
         let p = &st.particles;
@@ -477,7 +474,7 @@ impl Simulation {
         });
         // 2. The free surface (∇·r below a threshold) and its given pressure.
         let surface = timings.time(Pass::FreeSurface, || {
-            detect_free_surface(&ctx, &nl.fluid, lattice_sum, previous.gradient)
+            detect_free_surface(&ctx, &nl.fluid, previous.gradient)
         });
         // 3. Prediction u* = u + Δt (g + ν∇²u + repulsion).
         let prediction = timings.time(Pass::Prediction, || {
@@ -525,14 +522,7 @@ impl Simulation {
         if numerics.shifting && numerics.shifting_coefficient > 0.0 {
             timings.time(Pass::Shifting, || {
                 let (x, u) = (&mut particles.position, &particles.velocity);
-                shift_particles(
-                    &shift,
-                    &ctx.kernels.smoothing,
-                    &nl.fluid,
-                    x,
-                    u,
-                    &surface.near_surface,
-                )
+                shift_particles(&ctx, &nl.fluid, x, u, &surface.near_surface)
             });
         }
         // 9. The safety net: particles back inside the walls and outside the body.
@@ -542,19 +532,6 @@ impl Simulation {
         })?;
         st.record_step(dt, surface.free_surface, corrected, outcome.iterations);
         Ok(())
-    }
-
-    /// The shifting settings of a step of length `dt`.
-    fn shift_parameters(&self, dt: f64) -> ShiftParameters {
-        let n = &self.scene.numerics;
-        ShiftParameters {
-            coefficient: n.shifting_coefficient,
-            h: self.h,
-            dt,
-            volume: self.volume,
-            max_fraction_of_travel: n.shifting_max,
-            w_dx: self.kernels.smoothing.value(self.dx),
-        }
     }
 
     /// Wall time spent in each pass since the simulation was made (or the timings cleared).

@@ -29,15 +29,19 @@ pub struct StepContext<'a> {
     pub dt: f64,
     /// Time at the start of the step, s (for error messages).
     pub time: f64,
+    /// Σⱼ Wᵢⱼ over the initial square lattice, 1/m² ([`crate::kernel::SmoothingKernel::lattice_sum`]):
+    /// the summation density is ρ₀ Σⱼ Wᵢⱼ / this, exactly ρ₀ inside the lattice at t = 0.
+    pub lattice_sum: f64,
 }
 
 impl<'a> StepContext<'a> {
     /// The constants of a step of length `dt` from `time` in `scene` (its spacing already fitted to the
-    /// basin), whose water stood `initial_fluid_height` high at t = 0.
+    /// basin), whose water stood `initial_fluid_height` high at t = 0; `lattice_sum` as the field.
     pub fn new(
         scene: &'a Scene,
         kernels: &'a KernelPair,
         initial_fluid_height: f64,
+        lattice_sum: f64,
         dt: f64,
         time: f64,
     ) -> Self {
@@ -57,6 +61,7 @@ impl<'a> StepContext<'a> {
             eta_squared: 0.01 * h * h,
             dt,
             time,
+            lattice_sum,
         }
     }
 }

@@ -27,14 +27,14 @@ pub struct SurfaceDetection {
 
 /// Detects the free surface as ∇·rᵢ < `numerics.free_surface_threshold` (Lee et al. 2008, J. Comput.
 /// Phys. 227:8417) and, when the density-invariant source is on, measures the summation density
-/// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / `lattice_sum` (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
+/// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
 /// exactly. The surface particles' pressure comes from `previous_gradient`, last step's ∇p.
 pub fn detect_free_surface(
     ctx: &StepContext,
     neighbours: &NeighbourLists,
-    lattice_sum: f64,
     previous_gradient: &[Vector2<f64>],
 ) -> SurfaceDetection {
+    let lattice_sum = ctx.lattice_sum;
     let fluid_count = previous_gradient.len();
     let threshold = ctx.numerics.free_surface_threshold;
     let near_threshold = threshold + NEAR_SURFACE_MARGIN;

@@ -1,6 +1,7 @@
 //! Pass 8: particle shifting (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys. 231:1499), which keeps
 //! the particles evenly spread.
 
+use super::StepContext;
 use crate::kernel::SmoothingKernel;
 use crate::solver::neighbour_search::NeighbourLists;
 use nalgebra::Vector2;
@@ -19,6 +20,20 @@ pub struct ShiftParameters {
     pub max_fraction_of_travel: f64,
     /// W(dx), the reference of the anti-clustering term.
     pub w_dx: f64,
+}
+
+impl ShiftParameters {
+    /// The scene's shifting settings (`numerics.shifting_coefficient`, `numerics.shifting_max`) in a step.
+    pub fn new(ctx: &StepContext) -> Self {
+        Self {
+            coefficient: ctx.numerics.shifting_coefficient,
+            h: ctx.h,
+            dt: ctx.dt,
+            volume: ctx.volume,
+            max_fraction_of_travel: ctx.numerics.shifting_max,
+            w_dx: ctx.kernels.smoothing.value(ctx.dx),
+        }
+    }
 }
 
 /// δrᵢ = −D ∇Cᵢ with ∇Cᵢ = Σⱼ Vⱼ [1 + 0.2 (Wᵢⱼ/W(dx))⁴] ∇Wᵢⱼ (Lind et al. 2012, eqs. 8–10), capped in length.
@@ -75,16 +90,18 @@ pub fn shift_displacements(
         .collect()
 }
 
-/// Moves the fluid particles by their shift: xᵢ += δrᵢ ([`shift_displacements`]).
+/// The shifting pass: moves the fluid particles by their shift, xᵢ += δrᵢ ([`shift_displacements`] with
+/// the scene's settings). `positions` and `velocity` are those after the move (all particles).
 pub fn shift_particles(
-    params: &ShiftParameters,
-    kernel: &SmoothingKernel,
+    ctx: &StepContext,
     neighbours: &NeighbourLists,
     positions: &mut [Vector2<f64>],
     velocity: &[Vector2<f64>],
     near_surface: &[bool],
 ) {
     let nf = near_surface.len();
+    let params = &ShiftParameters::new(ctx);
+    let kernel = &ctx.kernels.smoothing;
     let shifts = shift_displacements(
         params,
         kernel,
