@@ -1,4 +1,5 @@
-//! The incompressible SPH projection step and its parts.
+//! Numerical building blocks of the step: neighbour search, sparse matrices, the pressure solver and its
+//! preconditioners, deterministic parallel reductions. The passes that use them are in `crate::step`.
 
 pub mod bicgstab;
 pub mod block_ilu;

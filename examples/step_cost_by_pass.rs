@@ -1,0 +1,122 @@
+//! The cost of one step split by pass (src/step/), for the table in docs/benchmarks.md.
+//!
+//! `cargo run --release --example step_cost_by_pass -- [--dx 0.005] [--steps 40] [--threads 2]`
+//!
+//! For each case: advance to its start time with the solver's own stable steps (not measured), clear
+//! the pass timings, take `--steps` more steps and print the mean wall time per step of every pass, "—"
+//! for a pass the scene never ran. The reference drop is measured after the cylinder entered the water
+//! (t = 0.40 s; contact at 0.32 s).
+use plunge::step::Pass;
+use plunge::{Scene, Simulation};
+use std::time::Instant;
+
+struct Case {
+    name: &'static str,
+    scene: &'static str,
+    overrides: &'static [&'static str],
+    start: f64,
+}
+
+const CASES: &[Case] = &[
+    Case {
+        name: "still tank",
+        scene: "scenes/still_tank.toml",
+        overrides: &[],
+        start: 0.0,
+    },
+    Case {
+        name: "still tank, ν = 0, no repulsion, no shifting",
+        scene: "scenes/still_tank.toml",
+        overrides: &[
+            "fluid.viscosity=0",
+            "numerics.artificial_viscosity=0",
+            "free_surface.repulsion_stiffness=0",
+            "numerics.shifting=false",
+        ],
+        start: 0.0,
+    },
+    Case {
+        name: "sloshing tank",
+        scene: "scenes/sloshing.toml",
+        overrides: &[],
+        start: 0.2,
+    },
+    Case {
+        name: "buoyancy (fixed cylinder)",
+        scene: "scenes/buoyancy.toml",
+        overrides: &[],
+        start: 0.0,
+    },
+    Case {
+        name: "reference drop (ρ 500), in the water",
+        scene: "scenes/seed_rho500.toml",
+        overrides: &[],
+        start: 0.40,
+    },
+];
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str, default: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1).cloned())
+            .unwrap_or_else(|| default.to_string())
+    };
+    let dx = value("--dx", "0.005");
+    let steps: usize = value("--steps", "40").parse().expect("--steps N");
+    let threads = value("--threads", "2");
+    let mut rows = Vec::new();
+    for case in CASES {
+        let text = std::fs::read_to_string(case.scene).expect("run from the repository root");
+        let mut overrides: Vec<String> = case.overrides.iter().map(|s| s.to_string()).collect();
+        overrides.push(format!("numerics.dx={dx}"));
+        overrides.push(format!("numerics.threads={threads}"));
+        let scene = Scene::from_toml_with_overrides(&text, &overrides).expect("scene");
+        let mut sim = Simulation::new(scene).expect("simulation");
+        while sim.time() < case.start {
+            let dt = sim.stable_dt().min(case.start - sim.time()).max(1e-9);
+            sim.advance_by(dt).expect("step");
+        }
+        sim.clear_pass_timings();
+        let wall = Instant::now();
+        for _ in 0..steps {
+            let dt = sim.stable_dt();
+            sim.advance_by(dt).expect("step");
+        }
+        let total = wall.elapsed().as_secs_f64() / steps as f64;
+        eprintln!("{}: {:.2} ms per step", case.name, total * 1e3);
+        rows.push((
+            case.name,
+            sim.particles().len(),
+            total,
+            sim.pass_timings().clone(),
+        ));
+    }
+    print!("| pass |");
+    for (name, particles, _, _) in &rows {
+        print!(" {name} ({particles} particles) |");
+    }
+    print!("\n|---|");
+    for _ in &rows {
+        print!("---:|");
+    }
+    println!();
+    for pass in Pass::ALL {
+        print!("| {} |", pass.name());
+        for (_, _, _, timings) in &rows {
+            if timings.runs(pass) == 0 {
+                print!(" — |");
+            } else {
+                let ms = timings.total(pass).as_secs_f64() * 1e3 / steps as f64;
+                print!(" {ms:.3} |");
+            }
+        }
+        println!();
+    }
+    print!("| **whole step** (with the time-step limit) |");
+    for (_, _, total, _) in &rows {
+        print!(" **{:.3}** |", total * 1e3);
+    }
+    println!();
+}
