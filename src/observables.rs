@@ -27,6 +27,8 @@ pub struct BodyObservables {
     pub torque: f64,
     /// Heave added mass M_yy of the last step (free motion only; 0 otherwise), kg/m.
     pub added_mass: f64,
+    /// The body's mechanical energy ½ m |v|² + ½ I ω² + m g y_c, J/m.
+    pub energy: f64,
 }
 
 /// Measurements at one instant.
@@ -148,6 +150,9 @@ impl Simulation {
                 force_viscous_y: load.viscous.y,
                 torque: load.torque,
                 added_mass: b.added_mass[1][1],
+                energy: 0.5 * b.mass * b.velocity.norm_squared()
+                    + 0.5 * b.inertia * b.angular_velocity * b.angular_velocity
+                    + b.mass * scene.fluid.gravity * b.center.y,
             }
         });
         Observables {

@@ -11,9 +11,10 @@ use crate::step::body::{check_inside, move_body, place_body_particles};
 use crate::step::context::numerical_viscosity;
 use crate::step::correction::{correct_velocities, move_particles, Correction};
 use crate::step::divergence::velocity_divergence;
+use crate::step::energy_budget::{BudgetProbe, EnergyBudget, MovingPass};
 use crate::step::free_surface::detect_free_surface;
 use crate::step::neighbours::find_neighbours;
-use crate::step::prediction::{predict_velocities, Repulsion};
+use crate::step::prediction::{predict_velocities, repulsion_accelerations, Repulsion};
 use crate::step::pressure::{solve_pressure, PressureInputs, PreviousStep};
 use crate::step::safety::apply_safety_net;
 use crate::step::shifting::shift_particles;
@@ -54,6 +55,9 @@ pub struct SimulationState {
     pub ppe_iterations_total: u64,
     /// Fluid particles put back inside after crossing a wall line (a safety net; 0 in a healthy run).
     pub particles_reflected: u64,
+    /// Work on the fluid by pass since t = 0 (all zero unless `probes.energy_budget`).
+    #[serde(default)]
+    pub energy_budget: EnergyBudget,
 }
 
 impl SimulationState {
@@ -192,6 +196,7 @@ impl Simulation {
             last_ppe_iterations: 0,
             ppe_iterations_total: 0,
             particles_reflected: 0,
+            energy_budget: EnergyBudget::default(),
         };
         Ok(Self {
             scene,
@@ -467,6 +472,9 @@ impl Simulation {
         let (nf, body_start) = (p.fluid_count, p.body_start);
         let positions = p.position.clone();
         let previous = st.previous_step();
+        let on = self.scene.probes.energy_budget;
+        let mass = ctx.rest_density * ctx.volume;
+        let mut probe = BudgetProbe::new(on, st.energy_budget, mass, ctx.gravity, dt);
 
         // 1. Neighbours of the start-of-step positions.
         let nl = timings.time(Pass::Neighbours, || {
@@ -480,6 +488,9 @@ impl Simulation {
         let prediction = timings.time(Pass::Prediction, || {
             let free = &surface.free_surface;
             predict_velocities(&ctx, &nl.fluid, &p.velocity, free, &repulsion, body_start)
+        });
+        probe.prediction(&p.velocity[..nf], &prediction.velocity, || {
+            repulsion_accelerations(&nl.fluid, &p.velocity, &surface.free_surface, &repulsion)
         });
         // 4. Its divergence, the source of the pressure Poisson equation.
         let divergence = timings.time(Pass::Divergence, || {
@@ -504,15 +515,21 @@ impl Simulation {
             let (u_star, u) = (&prediction.velocity, &p.velocity[..nf]);
             correct_velocities(&ctx, &nl.fluid, &outcome.pressure, u_star, u)
         });
+        probe.correction(&prediction.velocity, &corrected.velocity);
         let particles = &mut st.particles;
         particles.velocity[..nf].copy_from_slice(&corrected.velocity);
+        let before = probe.energy(&particles.position[..nf], &corrected.velocity);
         move_particles(&mut particles.position[..nf], &corrected.velocity, dt);
+        let after = probe.energy(&particles.position[..nf], &corrected.velocity);
+        probe.moved(MovingPass::Motion, before, after);
         particles.pressure = outcome.pressure;
         // 7. The body moves with its acceleration and carries its particles.
         if let (Some(b), Some(body)) = (st.body.as_mut(), outcome.body) {
+            let velocity_before = b.velocity;
             timings.time(Pass::Body, || {
                 move_body(b, particles, &body, ctx.time, dt, width)
             })?;
+            probe.body_work(body.load.total(), velocity_before, b.velocity);
             if let Some([rx, ry]) = body.responses {
                 (st.response_x, st.response_y) = (rx, ry);
             }
@@ -520,16 +537,22 @@ impl Simulation {
         }
         // 8. Shifting, which keeps the particles evenly spread.
         if numerics.shifting && numerics.shifting_coefficient > 0.0 {
+            let before = probe.energy(&particles.position[..nf], &particles.velocity[..nf]);
             timings.time(Pass::Shifting, || {
                 let (x, u) = (&mut particles.position, &particles.velocity);
                 shift_particles(&ctx, &nl.fluid, x, u, &surface.near_surface)
             });
+            let after = probe.energy(&particles.position[..nf], &particles.velocity[..nf]);
+            probe.moved(MovingPass::Shifting, before, after);
         }
         // 9. The safety net: particles back inside the walls and outside the body.
+        let (x, u) = (&mut particles.position[..nf], &mut particles.velocity[..nf]);
+        let before = probe.energy(x, u);
         st.particles_reflected += timings.time(Pass::Safety, || {
-            let (x, u) = (&mut particles.position[..nf], &mut particles.velocity[..nf]);
             apply_safety_net(st.body.as_ref(), x, u, width, ctx.dx, ctx.time + dt)
         })?;
+        probe.moved(MovingPass::Safety, before, probe.energy(x, u));
+        st.energy_budget = probe.budget();
         st.record_step(dt, surface.free_surface, corrected, outcome.iterations);
         Ok(())
     }

@@ -266,6 +266,9 @@ pub struct Probes {
     pub surge_front: bool,
     /// Record the vertical force of the fluid on the floor.
     pub floor_force: bool,
+    /// Record the work each pass of the step does on the fluid (`step::energy_budget`; columns
+    /// `work_*` of timeseries.csv), and the body's mechanical energy.
+    pub energy_budget: bool,
 }
 
 /// How the body moves.

@@ -22,6 +22,7 @@ pub mod body;
 pub mod context;
 pub mod correction;
 pub mod divergence;
+pub mod energy_budget;
 pub mod free_surface;
 pub mod neighbours;
 pub mod pass_timings;

@@ -2,7 +2,7 @@
 
 use super::StepContext;
 use crate::scene::FreeSurface;
-use crate::solver::neighbour_search::NeighbourLists;
+use crate::solver::neighbour_search::{Neighbour, NeighbourLists};
 use nalgebra::Vector2;
 use rayon::prelude::*;
 
@@ -35,6 +35,59 @@ impl Repulsion {
     pub fn is_on(&self) -> bool {
         self.stiffness > 0.0
     }
+
+    /// The repulsion on fluid particle `i` from its neighbour `nb`: (K(r₀ − r) − c (uᵢ − uⱼ)·e) e with
+    /// e = rᵢⱼ/r, on a pair with a free-surface particle closer than r₀ (`free_surface` has one flag per
+    /// fluid particle; `velocity` covers all particles); `None` when it does not act.
+    #[inline]
+    pub fn push(
+        &self,
+        nb: &Neighbour,
+        velocity: &[Vector2<f64>],
+        free_surface: &[bool],
+        i: usize,
+    ) -> Option<Vector2<f64>> {
+        let j = nb.j as usize;
+        let nf = free_surface.len();
+        let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
+        if !(self.is_on() && surface_pair) {
+            return None;
+        }
+        let r = nb.r_ij.norm();
+        if !(r < self.range && r > 0.0) {
+            return None;
+        }
+        let e = nb.r_ij / r;
+        let c = if j < nf {
+            self.damping_fluid
+        } else {
+            self.damping_boundary
+        };
+        let closing = (velocity[i] - velocity[j]).dot(&e);
+        Some(e * (self.stiffness * (self.range - r) - c * closing))
+    }
+}
+
+/// The repulsion's part of each fluid particle's acceleration, Σⱼ [`Repulsion::push`] (for the energy
+/// budget; the prediction sums it with the other terms).
+pub fn repulsion_accelerations(
+    neighbours: &NeighbourLists,
+    velocity: &[Vector2<f64>],
+    free_surface: &[bool],
+    repulsion: &Repulsion,
+) -> Vec<Vector2<f64>> {
+    (0..free_surface.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut a = Vector2::zeros();
+            for nb in neighbours.of(i) {
+                if let Some(push) = repulsion.push(nb, velocity, free_surface, i) {
+                    a += push;
+                }
+            }
+            a
+        })
+        .collect()
 }
 
 /// The predicted velocities and the parts of the fluid's acceleration that body particles cause.
@@ -95,23 +148,10 @@ pub fn predict_velocities(
                             viscous_body += term;
                         }
                     }
-                    let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
-                    if repulsion.is_on() && surface_pair {
-                        let r = nb.r_ij.norm();
-                        if r < repulsion.range && r > 0.0 {
-                            let e = nb.r_ij / r;
-                            let c = if j < nf {
-                                repulsion.damping_fluid
-                            } else {
-                                repulsion.damping_boundary
-                            };
-                            let closing = (velocity[i] - velocity[j]).dot(&e);
-                            let push =
-                                e * (repulsion.stiffness * (repulsion.range - r) - c * closing);
-                            a += push;
-                            if j >= body_start {
-                                contact_body += push;
-                            }
+                    if let Some(push) = repulsion.push(nb, velocity, free_surface, i) {
+                        a += push;
+                        if j >= body_start {
+                            contact_body += push;
                         }
                     }
                 }
