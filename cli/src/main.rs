@@ -45,6 +45,9 @@ enum Command {
         /// Override a key: --set numerics.dx=0.01 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
+        /// Print the reference of every scene key (default, unit, meaning; docs/scenes.md) instead.
+        #[arg(long)]
+        keys: bool,
     },
 }
 
@@ -66,18 +69,22 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Check { scene, overrides } => {
-            match run_command::load_scene(scene.as_deref(), &overrides) {
-                Ok(scene) => {
-                    print!("{}", scene.to_toml());
-                    ExitCode::SUCCESS
-                }
-                Err(message) => {
-                    eprintln!("error: {message}");
-                    ExitCode::from(2)
-                }
-            }
+        Command::Check { keys: true, .. } => {
+            print!("{}", plunge::scene::scene_keys_markdown());
+            ExitCode::SUCCESS
         }
+        Command::Check {
+            scene, overrides, ..
+        } => match run_command::load_scene(scene.as_deref(), &overrides) {
+            Ok(scene) => {
+                print!("{}", scene.to_toml());
+                ExitCode::SUCCESS
+            }
+            Err(message) => {
+                eprintln!("error: {message}");
+                ExitCode::from(2)
+            }
+        },
     }
 }
 

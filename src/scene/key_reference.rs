@@ -1,0 +1,397 @@
+//! The reference table of every scene key (unit and meaning; defaults read from `Scene::default()`), and
+//! the markdown of docs/scenes.md rendered from it.
+
+use super::{Body, Scene};
+
+/// One key of a scene file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneKey {
+    /// Dotted path, as `--set` takes it (`numerics.dx`).
+    pub key: &'static str,
+    /// SI unit; empty for a number without one, a flag, a choice or a file name.
+    pub unit: &'static str,
+    /// What the key does, in a sentence or two.
+    pub meaning: &'static str,
+}
+
+const fn key(key: &'static str, unit: &'static str, meaning: &'static str) -> SceneKey {
+    SceneKey { key, unit, meaning }
+}
+
+/// Every key of a scene, section by section in the order of `Scene`'s fields. The defaults are not typed
+/// here: [`default_text`] reads them from `Scene::default()` (and `Body::default()` for `[body]`), and a
+/// test checks that the rows and the keys of a scene with every optional key set are the same set.
+pub const SCENE_KEYS: &[SceneKey] = &[
+    key("fluid.density", "kg/m³", "reference density ρ₀"),
+    key(
+        "fluid.viscosity",
+        "m²/s",
+        "kinematic viscosity ν (0 skips the viscous pass)",
+    ),
+    key("fluid.gravity", "m/s²", "magnitude of g, acting along −y"),
+    key(
+        "basin.width",
+        "m",
+        "inner width (walls at x = 0 and x = width, floor at y = 0)",
+    ),
+    key(
+        "basin.height",
+        "m",
+        "wall height: walls and their particles end here",
+    ),
+    key(
+        "basin.water_depth",
+        "m",
+        "depth of the still water layer over the whole width (0 for none)",
+    ),
+    key(
+        "basin.water_blocks",
+        "m",
+        "extra rectangles of water at rest (a dam-break column, say), added to the layer: \
+         `[{ x = [x0, x1], y = [y0, y1] }]`",
+    ),
+    key(
+        "numerics.dx",
+        "m",
+        "initial particle spacing; one that does not divide `basin.width` becomes width / round(width / dx), \
+         the nearest one that does (`Simulation::scene()` and summary.json report the spacing used)",
+    ),
+    key("numerics.h_over_dx", "", "smoothing length over spacing, h/dx"),
+    key(
+        "numerics.kernel",
+        "",
+        "kernel for density, divergence, Laplacian and viscosity sums: `quartic_spline` or `wendland_c2`",
+    ),
+    key(
+        "numerics.pressure_gradient",
+        "",
+        "pressure-gradient discretisation: `corrected` (Σⱼ Vⱼ (pⱼ − pᵢ) ∇W̃ᵢⱼ with the first-order \
+         correction matrix, exact for linear pressure, also at the free surface) or `symmetric` \
+         (Σⱼ mⱼ (pᵢ/ρ² + pⱼ/ρ²) ∇W̃ᵢⱼ, momentum-conserving, as in Cummins & Rudman 1999)",
+    ),
+    key("numerics.cfl", "", "Courant number C in Δt ≤ C h / v"),
+    key("numerics.dt_max", "s", "largest Δt"),
+    key(
+        "numerics.sync_interval",
+        "s",
+        "sub-steps of the library's `advance_to` (the FMU, `run.step_to_outputs`) land on every multiple of \
+         it, so stopping (FMU communication points) on its multiples does not change the results; 0 = off. \
+         `plunge run` steps freely by default and does not use it",
+    ),
+    key(
+        "numerics.ppe_tolerance",
+        "",
+        "relative residual at which the pressure solve stops (against 1e-6, 1e-5 moved the Greenhow & Lin \
+         penetration by 1e-7 m with 16–40 % fewer iterations; docs/benchmarks.md)",
+    ),
+    key(
+        "numerics.preconditioner",
+        "",
+        "preconditioner of the pressure solve: `ilu0` or `jacobi`",
+    ),
+    key(
+        "numerics.ilu_blocks",
+        "",
+        "vertical strips of the basin for the parallel ILU(0) preconditioner (interiors on separate threads, \
+         separators numbered last; ILU(0) in another order, nothing dropped). Set by the scene, never by the \
+         thread count, so results do not depend on the threads",
+    ),
+    key(
+        "numerics.ppe_max_iterations",
+        "",
+        "iteration cap of the pressure solve; reaching it is an error",
+    ),
+    key(
+        "numerics.density_invariance",
+        "",
+        "weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence \
+         source, applied where the kernel support is full (∇·r ≥ free_surface_threshold + 0.3); 0 uses the \
+         divergence alone. 0.02 stops the particles' volume drift of long runs but moves the dam-break front \
+         further ahead of the experiments (the README's validation summary)",
+    ),
+    key(
+        "numerics.added_mass_refresh",
+        "",
+        "a free body re-solves the pressure responses to its acceleration (added mass) every this many \
+         steps, reusing them in between; 1 = every step",
+    ),
+    key(
+        "numerics.response_tolerance",
+        "",
+        "relative residual of a free body's two response solves (they close Newton's law through the added \
+         mass, where their error enters only times the change of acceleration within a step; a prescribed \
+         body's reported added mass uses `ppe_tolerance`)",
+    ),
+    key(
+        "numerics.artificial_viscosity",
+        "",
+        "α of a numerical viscosity ν_a = α h c₀, c₀ = √(g H₀) the gravity-wave speed of the initial water, \
+         between fluid particles (not at walls or the body, whose friction stays physical); it damps \
+         grid-scale shear modes that grew e-fold every 0.07 s at the corners of a still tank at dx = 5 mm; \
+         ν_a → 0 with h. 0 = off (that still tank then goes unstable near 0.9 s)",
+    ),
+    key(
+        "numerics.shifting",
+        "",
+        "particle shifting (Lind et al. 2012) after each step",
+    ),
+    key(
+        "numerics.shifting_coefficient",
+        "",
+        "A in D = A h |u| Δt of the shifting (with 2, sloshing water gained 83 J in 3 s on a tank whose \
+         waves hold 15 J; with 4, 17 J; docs/validation.md)",
+    ),
+    key(
+        "numerics.shifting_max",
+        "",
+        "largest shift in a step, as a fraction of the distance |u| Δt the particle moves in it \
+         (Δt-independent)",
+    ),
+    key(
+        "numerics.laplacian_correction",
+        "",
+        "remove the Laplacian's bias for linear pressure where the support is cut (below the free surface), \
+         with the last step's pressure gradient",
+    ),
+    key(
+        "numerics.surface_pressure_offset",
+        "",
+        "free-surface particles carry the pressure of their depth dx/2 below the surface (along the outward \
+         normal, with the last step's gradient) instead of p = 0",
+    ),
+    key(
+        "numerics.free_surface_threshold",
+        "",
+        "divergence of position ∇·r below which a particle is on the free surface (p = 0); 2 inside",
+    ),
+    key(
+        "numerics.threads",
+        "",
+        "worker threads (0: `RAYON_NUM_THREADS` or the CPU count)",
+    ),
+    key(
+        "free_surface.repulsion_stiffness",
+        "1/s²",
+        "K of the repulsion ½K(r₀ − r)² on free-surface particles, force per unit mass per metre of \
+         overlap (0: off). 2e5 stops a particle meeting another at 3 m/s within about 7 mm; Δt ≤ 0.5/√K",
+    ),
+    key("free_surface.repulsion_range", "dx", "r₀ in units of dx"),
+    key(
+        "free_surface.repulsion_damping",
+        "",
+        "damping ratio ζ of a dashpot on the repelled pair's normal relative velocity (1 = critical, \
+         0 = bare spring, which pumps energy into sloshing water)",
+    ),
+    key("run.t_end", "s", "end time"),
+    key(
+        "run.output_interval",
+        "s",
+        "time between rows of `timeseries.csv`",
+    ),
+    key(
+        "run.snapshot_interval",
+        "s",
+        "time between VTK particle snapshots (0: the first and last only)",
+    ),
+    key(
+        "run.picture_times",
+        "s",
+        "times at which PNG pictures of the particles are rendered",
+    ),
+    key("run.plots", "", "write PNG plots of the time series"),
+    key(
+        "run.reference_penetration",
+        "",
+        "CSV (`t_s`, `H_m`) of reference penetration for the penetration plot and metric, relative to the \
+         scene file",
+    ),
+    key(
+        "run.step_to_outputs",
+        "",
+        "land a sub-step on every output time (and on every `numerics.sync_interval`), as an FMU stepped at \
+         the output interval does: the rows then agree with that FMU's outputs (tested to 1e-6 of the peak \
+         force). By default the solver takes its own stable steps and each row is interpolated between the \
+         two states around its time (up to a third fewer steps where Δt is near the output interval)",
+    ),
+    key(
+        "probes.surge_front",
+        "",
+        "record the surge front (largest x of the fluid on the floor), for dam breaks",
+    ),
+    key(
+        "probes.floor_force",
+        "",
+        "record the vertical force of the fluid on the floor",
+    ),
+    key("body.radius", "m", "cylinder radius"),
+    key("body.density", "kg/m³", "density of the cylinder"),
+    key("body.center", "m", "centre [x, y] at t = 0"),
+    key("body.velocity", "m/s", "velocity [vx, vy] at t = 0"),
+    key(
+        "body.angular_velocity",
+        "rad/s",
+        "angular velocity at t = 0, counter-clockwise",
+    ),
+    key(
+        "body.motion",
+        "",
+        "`free` (Newton's second law under gravity and the fluid's force: x, y and rotation), `prescribed` \
+         (position and velocity given by the library user, the FMU's inputs) or `fixed` (held where it is)",
+    ),
+];
+
+/// The default of a dotted key as a scene file would write it: from `Scene::default()`, for `[body]`
+/// keys from `Body::default()`; `none` for an optional key that is unset by default, `None` for a key
+/// that does not exist.
+pub fn default_text(dotted: &str) -> Option<String> {
+    let scene = toml::Value::try_from(Scene::default()).expect("the default scene serialises");
+    if let Some(value) = lookup(&scene, dotted) {
+        return Some(value_text(value));
+    }
+    if let Some(body_key) = dotted.strip_prefix("body.") {
+        let body = toml::Value::try_from(Body::default()).expect("the default body serialises");
+        return lookup(&body, body_key).map(value_text);
+    }
+    SCENE_KEYS
+        .iter()
+        .any(|k| k.key == dotted)
+        .then(|| "none".to_string())
+}
+
+/// The value at a dotted path of a TOML table.
+fn lookup<'a>(table: &'a toml::Value, dotted: &str) -> Option<&'a toml::Value> {
+    dotted
+        .split('.')
+        .try_fold(table, |value, part| value.as_table()?.get(part))
+}
+
+/// A default as it reads best in the table: small and large numbers in exponent form (1e-6, 2e5),
+/// choices in backticks.
+fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) => number_text(*x),
+        toml::Value::String(s) => format!("`{s}`"),
+        toml::Value::Array(items) => {
+            let items: Vec<String> = items.iter().map(value_text).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
+fn number_text(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 5e-3 || x.abs() >= 1e4) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// docs/scenes.md: every scene key with its default, unit and meaning.
+pub fn scene_keys_markdown() -> String {
+    let mut text = String::from(
+        "# Scene keys\n\
+         \n\
+         <!-- Generated from src/scene/key_reference.rs and the defaults of Scene::default(): do not edit; \
+         regenerate with `PLUNGE_REGENERATE=1 cargo test -p plunge --test docs_scene_keys`. -->\n\
+         \n\
+         A scene file is TOML with the sections below; `--set section.key=value` overrides a key. Every key \
+         has a default, so a file states only what differs; unknown keys and non-physical values are refused \
+         with a message naming the key. SI units throughout, y up, gravity along −y. `plunge check SCENE` \
+         prints a scene with every default filled in.\n\
+         \n\
+         | key | default | unit | meaning |\n\
+         | --- | --- | --- | --- |\n",
+    );
+    for row in SCENE_KEYS {
+        let default = default_text(row.key).expect("every row names a key");
+        text.push_str(&format!(
+            "| `{}` | {} | {} | {} |\n",
+            row.key,
+            default,
+            row.unit,
+            row.meaning.replace('|', "\\|")
+        ));
+    }
+    text.push_str(
+        "\nA scene without `[body]` has no body particles and no body passes; the `body.*` defaults are those \
+         of a `[body]` section that leaves the key out.\n",
+    );
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    /// The dotted paths of every value of a table; an array (of numbers or of tables) is one key.
+    fn leaf_keys(value: &toml::Value, prefix: &str, keys: &mut BTreeSet<String>) {
+        match value {
+            toml::Value::Table(table) => {
+                for (name, item) in table {
+                    let path = if prefix.is_empty() {
+                        name.clone()
+                    } else {
+                        format!("{prefix}.{name}")
+                    };
+                    leaf_keys(item, &path, keys);
+                }
+            }
+            _ => {
+                keys.insert(prefix.to_string());
+            }
+        }
+    }
+
+    fn keys_of(scene: &Scene) -> BTreeSet<String> {
+        let mut keys = BTreeSet::new();
+        leaf_keys(&toml::Value::try_from(scene).unwrap(), "", &mut keys);
+        keys
+    }
+
+    #[test]
+    fn every_key_of_the_default_scene_has_a_row() {
+        let rows: BTreeSet<String> = SCENE_KEYS.iter().map(|k| k.key.to_string()).collect();
+        let missing: Vec<_> = keys_of(&Scene::default())
+            .difference(&rows)
+            .cloned()
+            .collect();
+        assert!(
+            missing.is_empty(),
+            "keys without a row in SCENE_KEYS: {missing:?}"
+        );
+    }
+
+    #[test]
+    fn every_row_names_a_key_of_a_scene_with_every_optional_key_set() {
+        let mut scene = Scene {
+            body: Some(Body::default()),
+            ..Scene::default()
+        };
+        scene.run.reference_penetration = Some("reference.csv".into());
+        let keys = keys_of(&scene);
+        let rows: Vec<&str> = SCENE_KEYS.iter().map(|k| k.key).collect();
+        let unknown: Vec<_> = rows.iter().filter(|k| !keys.contains(**k)).collect();
+        assert!(unknown.is_empty(), "rows naming no scene key: {unknown:?}");
+        assert_eq!(rows.len(), keys.len(), "a key has two rows");
+    }
+
+    #[test]
+    fn defaults_read_as_a_scene_file_writes_them() {
+        assert_eq!(default_text("fluid.viscosity").as_deref(), Some("1e-6"));
+        assert_eq!(default_text("numerics.dx").as_deref(), Some("0.01"));
+        assert_eq!(
+            default_text("numerics.kernel").as_deref(),
+            Some("`quartic_spline`")
+        );
+        assert_eq!(default_text("basin.water_blocks").as_deref(), Some("[]"));
+        assert_eq!(
+            default_text("run.reference_penetration").as_deref(),
+            Some("none")
+        );
+        assert_eq!(default_text("body.center").as_deref(), Some("[0.5, 0.855]"));
+        assert_eq!(default_text("body.motion").as_deref(), Some("`free`"));
+        assert_eq!(default_text("numerics.no_such_key"), None);
+    }
+}
