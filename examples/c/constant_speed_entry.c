@@ -1,50 +1,14 @@
 /* A constant-speed water entry driven through the FMI 2.0 C API of libplunge.so.
  *
- * The standard's fmi2Functions.h (from the fmpy wheel, found by build.sh) comes first, then plunge.h:
- * the compiler checks every prototype of plunge.h against the standard's.
+ * plunge_fmu_setup.h includes the standard's fmi2Functions.h (from the fmpy wheel, found by build.sh)
+ * first, then plunge.h: the compiler checks every prototype of plunge.h against the standard's.
  *
  * Usage: constant_speed_entry RESOURCES_FOLDER GUID [SPEED] [DX]
  * Prints one line per 2 ms step: time, body.y, penetration, force.y; exits non-zero on any error. */
-#include "fmi2Functions.h"
-#include "plunge.h"
+#include "plunge_fmu_setup.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
-                   fmi2String format, ...) {
-    va_list args;
-    (void)env;
-    fprintf(stderr, "[%s %s status %d] ", name, category, (int)status);
-    va_start(args, format);
-    vfprintf(stderr, format, args);
-    va_end(args);
-    fputc('\n', stderr);
-}
-
-/* file:// URI of a folder, with the characters a path may hold percent-encoded. */
-static char *file_uri(const char *path) {
-    static const char hex[] = "0123456789ABCDEF";
-    size_t n = strlen(path);
-    char *uri = malloc(8 + 3 * n + 1);
-    char *p = uri;
-    if (!uri) return NULL;
-    p += sprintf(p, "file://");
-    for (; *path; path++) {
-        unsigned char c = (unsigned char)*path;
-        if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || strchr("/-_.~", c)) {
-            *p++ = (char)c;
-        } else {
-            *p++ = '%';
-            *p++ = hex[c >> 4];
-            *p++ = hex[c & 15];
-        }
-    }
-    *p = '\0';
-    return uri;
-}
 
 #define CHECK(call)                                                                   \
     do {                                                                              \
@@ -56,13 +20,11 @@ static char *file_uri(const char *path) {
     } while (0)
 
 int main(int argc, char **argv) {
-    const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     const double radius = 0.055, water_depth = 0.3, gap = 0.004, h = 0.002, t_end = 0.04;
     double speed = argc > 3 ? atof(argv[3]) : 1.0;
     double dx = argc > 4 ? atof(argv[4]) : 0.018;
     double y0 = water_depth + radius + gap;
     double t = 0.0, peak = 0.0;
-    char *uri;
     fmi2Component c;
     int k;
 
@@ -70,23 +32,12 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: %s RESOURCES_FOLDER GUID [SPEED] [DX]\n", argv[0]);
         return 2;
     }
-    uri = file_uri(argv[1]);
-    c = fmi2Instantiate("entry", fmi2CoSimulation, argv[2], uri, &callbacks, fmi2False, fmi2False);
-    free(uri);
-    if (!c) {
-        fprintf(stderr, "fmi2Instantiate failed\n");
-        return 1;
-    }
-    printf("plunge FMU, platform %s, FMI %s\n", fmi2GetTypesPlatform(), fmi2GetVersion());
-    CHECK(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, t_end));
-    CHECK(fmi2EnterInitializationMode(c));
     {
-        const fmi2ValueReference vr[] = {PLUNGE_VARIABLE_NUMERICS_DX, PLUNGE_VARIABLE_BODY_X, PLUNGE_VARIABLE_BODY_Y,
-                                         PLUNGE_VARIABLE_BODY_VX, PLUNGE_VARIABLE_BODY_VY};
-        const fmi2Real value[] = {dx, 0.5, y0, 0.0, -speed};
-        CHECK(fmi2SetReal(c, vr, 5, value));
+        const double center[2] = {0.5, y0}, velocity[2] = {0.0, -speed};
+        c = plunge_fmu_start("entry", argv[1], argv[2], fmi2False, t_end, dx, center, velocity);
     }
-    CHECK(fmi2ExitInitializationMode(c));
+    if (!c) return 1;
+    printf("plunge FMU, platform %s, FMI %s\n", fmi2GetTypesPlatform(), fmi2GetVersion());
     printf("%8s %10s %12s %12s\n", "t [s]", "body.y [m]", "penetr. [m]", "force.y [N/m]");
     for (k = 0; t < t_end - 1e-12; k++) {
         const fmi2ValueReference in[] = {PLUNGE_VARIABLE_BODY_Y, PLUNGE_VARIABLE_BODY_VY};

@@ -14,11 +14,9 @@
  *   defaults: implicit 500 0.01 0.65 0.001 0.855 0.0 (release from rest, 0.5 m above the water)
  * Prints one line per 10 steps (t, y, vy, penetration, force_mean.y, added_mass, iterations) and a
  * closing line; exits 0 if the run reached T_END or stopped cleanly before floor/wall contact. */
-#include "fmi2Functions.h"
-#include "plunge.h"
+#include "plunge_fmu_setup.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,40 +28,6 @@
 #define WINDOW 10
 
 #define PI 3.14159265358979323846
-
-/* Prints what the FMU logs above fmi2OK (warnings, errors). */
-static void log_message(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
-                        fmi2String format, ...) {
-    va_list args;
-    (void)env;
-    if (status == fmi2OK) return;
-    fprintf(stderr, "[%s %s status %d] ", name, category, (int)status);
-    va_start(args, format);
-    vfprintf(stderr, format, args);
-    va_end(args);
-    fputc('\n', stderr);
-}
-
-static char *file_uri(const char *path) {
-    static const char hex[] = "0123456789ABCDEF";
-    size_t n = strlen(path);
-    char *uri = malloc(8 + 3 * n + 1);
-    char *p = uri;
-    if (!uri) return NULL;
-    p += sprintf(p, "file://");
-    for (; *path; path++) {
-        unsigned char c = (unsigned char)*path;
-        if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || strchr("/-_.~", c)) {
-            *p++ = (char)c;
-        } else {
-            *p++ = '%';
-            *p++ = hex[c >> 4];
-            *p++ = hex[c & 15];
-        }
-    }
-    *p = '\0';
-    return uri;
-}
 
 #define CHECK(call)                                                              \
     do {                                                                         \
@@ -96,7 +60,6 @@ static fmi2Status coupled_step(fmi2Component c, double t, double h, const double
 static double norm(const double x[2]) { return sqrt(x[0] * x[0] + x[1] * x[1]); }
 
 int main(int argc, char **argv) {
-    const fmi2CallbackFunctions callbacks = {log_message, calloc, free, NULL, NULL};
     const char *scheme = argc > 3 ? argv[3] : "implicit";
     const double density = argc > 4 ? atof(argv[4]) : 500.0;
     const double dx = argc > 5 ? atof(argv[5]) : 0.01;
@@ -111,7 +74,6 @@ int main(int argc, char **argv) {
     long n, n_steps = lround(t_end / h), total_iterations = 0, jumps = 0, nonconverged = 0;
     int status = 0, iterations = 1, kind, i;
     const char *stop = "completed";
-    char *uri;
     fmi2Component c;
 
     if (argc < 3) {
@@ -126,22 +88,8 @@ int main(int argc, char **argv) {
         fprintf(stderr, "unknown scheme %s: explicit, added-mass or implicit\n", scheme);
         return 2;
     }
-    uri = file_uri(argv[1]);
-    c = fmi2Instantiate("free fall", fmi2CoSimulation, argv[2], uri, &callbacks, fmi2False, fmi2True);
-    free(uri);
-    if (!c) {
-        fprintf(stderr, "fmi2Instantiate failed\n");
-        return 1;
-    }
-    CHECK(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, t_end));
-    CHECK(fmi2EnterInitializationMode(c));
-    {
-        const fmi2ValueReference vr[] = {PLUNGE_VARIABLE_NUMERICS_DX, PLUNGE_VARIABLE_BODY_X, PLUNGE_VARIABLE_BODY_Y,
-                                         PLUNGE_VARIABLE_BODY_VX, PLUNGE_VARIABLE_BODY_VY};
-        const fmi2Real value[] = {dx, p[0], p[1], v[0], v[1]};
-        CHECK(fmi2SetReal(c, vr, 5, value));
-    }
-    CHECK(fmi2ExitInitializationMode(c));
+    c = plunge_fmu_start("free fall", argv[1], argv[2], fmi2True, t_end, dx, p, v);
+    if (!c) return 1;
     a_prev[0] = g[0], a_prev[1] = g[1];
     energy0 = 0.5 * m * (v[0] * v[0] + v[1] * v[1]) + m * GRAVITY * p[1];
     printf("plunge free fall, scheme %s, density %g kg/m3 (m = %.4f kg/m), dx %g m, h %g s\n", scheme, density, m,
