@@ -3,6 +3,7 @@
 use crate::particles::{ParticleKind, WallSide};
 use crate::simulation::Simulation;
 use crate::solver::parallel::ordered_sum;
+use crate::step::energy_budget::EnergyBudget;
 use serde::Serialize;
 
 /// The body's motion and the fluid's load on it, per metre of span (fluid on body, gravity excluded).
@@ -56,6 +57,10 @@ pub struct Observables {
     pub body: Option<BodyObservables>,
     pub dt: f64,
     pub ppe_iterations: u64,
+    /// Work on the fluid by pass since t = 0 (`probes.energy_budget`).
+    pub energy_budget: Option<EnergyBudget>,
+    /// The body's load with its pressure part as the pairwise sum, [x, y] N/m (`probes.pairwise_force`).
+    pub force_pairwise: Option<[f64; 2]>,
 }
 
 impl Simulation {
@@ -167,6 +172,11 @@ impl Simulation {
             floor_force,
             surge_front,
             body,
+            energy_budget: scene.probes.energy_budget.then_some(st.energy_budget),
+            force_pairwise: (scene.probes.pairwise_force && self.body().is_some()).then(|| {
+                let f = st.body_load.pressure_pairwise + st.body_load.viscous;
+                [f.x, f.y]
+            }),
             dt: st.last_dt,
             ppe_iterations: st.last_ppe_iterations,
         }

@@ -316,6 +316,22 @@ impl Simulation {
         Ok(())
     }
 
+    /// A scene's forced oscillation (`body.oscillation_*`) sets the body's kinematics at the start of
+    /// each step, as an FMU master sets its inputs at each communication point.
+    fn follow_forced_oscillation(&mut self) -> Result<(), SimulationError> {
+        let kinematics = self
+            .scene
+            .body
+            .as_ref()
+            .and_then(|b| b.oscillation_at(self.state.time));
+        match kinematics {
+            Some([x, v, a]) => {
+                self.set_prescribed_kinematics(Vector2::from(x), Vector2::from(v), Vector2::from(a))
+            }
+            None => Ok(()),
+        }
+    }
+
     /// The Δt the next step would take: Δt ≤ C h / v, Δt ≤ ¼√(h/a), Δt ≤ h²/(8ν), the body moving at most
     /// 0.15 dx, and Δt ≤ `numerics.dt_max`. v is at least the gravity-wave speed √(g H) of the initial water.
     ///
@@ -450,6 +466,7 @@ impl Simulation {
 
     /// One projection step of length `dt`.
     pub fn step(&mut self, dt: f64) -> Result<(), SimulationError> {
+        self.follow_forced_oscillation()?;
         let pool = self.pool.handle();
         pool.install(|| self.step_in_pool(dt))
     }
@@ -508,6 +525,7 @@ impl Simulation {
             basin_width: width,
             estimate_added_mass,
             repulsion_on: repulsion.is_on(),
+            measure_pairwise: self.scene.probes.pairwise_force,
         };
         let outcome = solve_pressure(&ctx, &inputs, timings)?;
         // 6. Correction u = u* − Δt ∇p/ρ₀, and the move x += Δt u.

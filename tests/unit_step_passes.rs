@@ -1,4 +1,5 @@
 //! Each pass of the step on a hand-made particle set with a known answer (src/step/).
+#![allow(clippy::needless_range_loop)] // the tests index several arrays of a particle set in lockstep
 
 use nalgebra::Vector2;
 use plunge::kernel::{KernelChoice, KernelPair};

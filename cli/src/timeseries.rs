@@ -49,6 +49,15 @@ impl TimeSeries {
                 "added_mass",
             ]);
         }
+        if first.force_pairwise.is_some() {
+            columns.extend(["force_pairwise_x", "force_pairwise_y"]);
+        }
+        if let Some(budget) = first.energy_budget {
+            columns.extend(budget.columns().map(|(name, _)| name));
+            if first.body.is_some() {
+                columns.push("body_energy");
+            }
+        }
         Self {
             columns,
             rows: Vec::new(),
@@ -123,6 +132,11 @@ impl TimeSeries {
                 b.force_viscous_y,
                 b.added_mass,
             ]);
+        }
+        row.extend(o.force_pairwise.into_iter().flatten());
+        if let Some(budget) = o.energy_budget {
+            row.extend(budget.columns().map(|(_, value)| value));
+            row.extend(o.body.map(|b| b.energy));
         }
         row
     }

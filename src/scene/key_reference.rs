@@ -69,6 +69,14 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          correction matrix, exact for linear pressure, also at the free surface) or `symmetric` \
          (Σⱼ mⱼ (pᵢ/ρ² + pⱼ/ρ²) ∇W̃ᵢⱼ, momentum-conserving, as in Cummins & Rudman 1999)",
     ),
+    key(
+        "numerics.body_force",
+        "",
+        "the body's pressure load, for the outputs and a free body's Newton's law: `ring` (−Σ p_s n ΔΓ \
+         over the outer ring of body particles, their pressure carried to the surface) or `pairwise` (the \
+         reaction of the symmetric pair forces −Vᵢ V_w (pᵢ + p_w) ∇W̃ᵢw of the body particles on the fluid, \
+         momentum-conserving)",
+    ),
     key("numerics.cfl", "", "Courant number C in Δt ≤ C h / v"),
     key("numerics.dt_max", "s", "largest Δt"),
     key(
@@ -223,6 +231,19 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "",
         "record the vertical force of the fluid on the floor",
     ),
+    key(
+        "probes.pairwise_force",
+        "",
+        "record the body's pressure load also as the pairwise sum of `numerics.body_force = \"pairwise\"` \
+         (columns `force_pairwise_x`, `force_pairwise_y`), beside the one in use",
+    ),
+    key(
+        "probes.energy_budget",
+        "",
+        "record the work each pass of the step does on the fluid (columns `work_*` of timeseries.csv: \
+         gravity, viscosity, repulsion, pressure, motion, shifting, safety net, and the body's work on \
+         the fluid) and the body's mechanical energy (`body_energy`)",
+    ),
     key("body.radius", "m", "cylinder radius"),
     key("body.density", "kg/m³", "density of the cylinder"),
     key("body.center", "m", "centre [x, y] at t = 0"),
@@ -237,6 +258,17 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "",
         "`free` (Newton's second law under gravity and the fluid's force: x, y and rotation), `prescribed` \
          (position and velocity given by the library user, the FMU's inputs) or `fixed` (held where it is)",
+    ),
+    key(
+        "body.oscillation_amplitude",
+        "m",
+        "for `prescribed` motion: amplitude [Ax, Ay] of a forced oscillation x(t) = centre + velocity t + \
+         A sin(2π f t), set as the body's kinematics at the start of every step (as an FMU master would)",
+    ),
+    key(
+        "body.oscillation_frequency",
+        "Hz",
+        "frequency f of that oscillation (0: none)",
     ),
 ];
 

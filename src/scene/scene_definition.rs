@@ -72,6 +72,19 @@ pub struct WaterBlock {
     pub y: [f64; 2],
 }
 
+/// How the pressure load on the body is measured, for the outputs and a free body's Newton's law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyForce {
+    /// −Σ p_s n ΔΓ over the outer ring of body particles, the ring's pressure carried to the surface by
+    /// the Neumann gradient (the surface integral ∮ −p n dΓ).
+    #[default]
+    Ring,
+    /// The reaction of the symmetric pair forces −Vᵢ V_w (pᵢ + p_w) ∇W̃ᵢw of the body particles on the
+    /// fluid particles (momentum-conserving by construction).
+    Pairwise,
+}
+
 /// How the pressure gradient in the velocity correction is discretised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -98,6 +111,8 @@ pub struct Numerics {
     pub kernel: KernelChoice,
     /// Pressure-gradient discretisation (default `corrected`).
     pub pressure_gradient: PressureGradient,
+    /// How the pressure load on the body is measured (default `ring`).
+    pub body_force: BodyForce,
     /// Courant number C in Δt ≤ C h / v (default 0.2).
     pub cfl: f64,
     /// Upper bound on Δt in s (default 2e-3).
@@ -172,6 +187,7 @@ impl Default for Numerics {
             h_over_dx: 1.3,
             kernel: KernelChoice::QuarticSpline,
             pressure_gradient: PressureGradient::Corrected,
+            body_force: BodyForce::Ring,
             cfl: 0.2,
             dt_max: 2e-3,
             sync_interval: 1e-3,
@@ -269,6 +285,9 @@ pub struct Probes {
     /// Record the work each pass of the step does on the fluid (`step::energy_budget`; columns
     /// `work_*` of timeseries.csv), and the body's mechanical energy.
     pub energy_budget: bool,
+    /// Record the body's pressure load also as the pairwise sum (`numerics.body_force = "pairwise"`)
+    /// beside the one in use (columns `force_pairwise_x`, `force_pairwise_y`).
+    pub pairwise_force: bool,
 }
 
 /// How the body moves.
@@ -300,6 +319,33 @@ pub struct Body {
     pub angular_velocity: f64,
     /// `free`, `prescribed` or `fixed` (default `free`).
     pub motion: BodyMotion,
+    /// For `prescribed` motion: amplitude [Ax, Ay] of a forced oscillation about the straight path,
+    /// x(t) = center + velocity t + A sin(2π f t), m (default [0, 0]).
+    pub oscillation_amplitude: [f64; 2],
+    /// Frequency f of the forced oscillation, Hz (default 0: none).
+    pub oscillation_frequency: f64,
+}
+
+impl Body {
+    /// The forced oscillation's kinematics at time t: (x, v, a), or `None` when the body has none.
+    pub fn oscillation_at(&self, t: f64) -> Option<[[f64; 2]; 3]> {
+        let amplitude = self.oscillation_amplitude;
+        let f = self.oscillation_frequency;
+        if self.motion != BodyMotion::Prescribed || f <= 0.0 || amplitude == [0.0, 0.0] {
+            return None;
+        }
+        let omega = 2.0 * std::f64::consts::PI * f;
+        let (s, c) = (omega * t).sin_cos();
+        let axis = |k: usize| {
+            [
+                self.center[k] + self.velocity[k] * t + amplitude[k] * s,
+                self.velocity[k] + amplitude[k] * omega * c,
+                -amplitude[k] * omega * omega * s,
+            ]
+        };
+        let (x, y) = (axis(0), axis(1));
+        Some([[x[0], y[0]], [x[1], y[1]], [x[2], y[2]]])
+    }
 }
 
 impl Default for Body {
@@ -311,6 +357,8 @@ impl Default for Body {
             velocity: [0.0, 0.0],
             angular_velocity: 0.0,
             motion: BodyMotion::Free,
+            oscillation_amplitude: [0.0, 0.0],
+            oscillation_frequency: 0.0,
         }
     }
 }

@@ -1,4 +1,4 @@
-use super::{Basin, Body, Fluid, FreeSurface, Numerics, Run, Scene, WaterBlock};
+use super::{Basin, Body, BodyMotion, Fluid, FreeSurface, Numerics, Run, Scene, WaterBlock};
 use crate::error::SceneError;
 
 /// A check that a value is finite and inside its physical range; the error names the key.
@@ -230,6 +230,7 @@ fn check_body(body: &Body, b: &Basin, dx: f64) -> Result<(), SceneError> {
         "body.center",
         "centre and velocities must be finite",
     )?;
+    check_oscillation(body)?;
     require(
         body.radius >= 2.5 * dx,
         "body.radius",
@@ -254,5 +255,34 @@ fn check_body(body: &Body, b: &Basin, dx: f64) -> Result<(), SceneError> {
             "the cylinder (y = {cy}, r = {}) cuts the floor",
             body.radius
         ),
+    )
+}
+
+/// A forced oscillation needs `prescribed` motion, a finite amplitude and a positive frequency.
+fn check_oscillation(body: &Body) -> Result<(), SceneError> {
+    let amplitude = body.oscillation_amplitude;
+    require(
+        amplitude.iter().all(|a| a.is_finite()),
+        "body.oscillation_amplitude",
+        "the amplitude must be finite",
+    )?;
+    require(
+        body.oscillation_frequency.is_finite() && body.oscillation_frequency >= 0.0,
+        "body.oscillation_frequency",
+        format!(
+            "the frequency must be finite and non-negative, not {}",
+            body.oscillation_frequency
+        ),
+    )?;
+    let oscillates = amplitude != [0.0, 0.0];
+    require(
+        !oscillates || body.motion == BodyMotion::Prescribed,
+        "body.oscillation_amplitude",
+        "a forced oscillation needs `body.motion = \"prescribed\"`",
+    )?;
+    require(
+        !oscillates || body.oscillation_frequency > 0.0,
+        "body.oscillation_frequency",
+        "an oscillation amplitude needs a positive frequency",
     )
 }

@@ -3,6 +3,7 @@
 
 use super::assembly::{PressureSystem, NOT_AN_UNKNOWN};
 use super::boundary_rows::BodyFrame;
+use crate::solver::neighbour_search::NeighbourLists;
 use crate::solver::parallel::ordered_sum;
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,11 @@ pub struct BodyLoad {
     pub viscous: Vector2<f64>,
     /// Torque about the centre, N·m/m, counter-clockwise.
     pub torque: f64,
+    /// The pressure part as the sum of the symmetric pair forces of the fluid on the body particles
+    /// ([`PairwiseBodyForce`]), N/m: measured beside `pressure` with `probes.pairwise_force` (and the
+    /// pressure part itself with `numerics.body_force = "pairwise"`), zero otherwise.
+    #[serde(default)]
+    pub pressure_pairwise: Vector2<f64>,
 }
 
 impl BodyLoad {
@@ -64,6 +70,46 @@ impl BodySurface {
             let lever = self.radius - frame.offsets[w - frame.body_start].norm();
             let p_surface = field[u as usize] + rest_density * gma(w).dot(&(normal * lever));
             f -= normal * (p_surface * self.arc);
+        }
+        f
+    }
+}
+
+/// The body's pressure load as the reaction of the momentum-conserving pair forces between fluid and
+/// body particles: the pressure force of body particle w on fluid particle i is −Vᵢ V_w (pᵢ + p_w) ∇ᵢW̃ᵢw
+/// (Monaghan 1992's symmetric form, with the pressure-gradient kernel), so the body feels
+/// F = Σᵢ Σ_w Vᵢ V_w (pᵢ + p_w) ∇ᵢW̃ᵢw. Every pair acts equally and oppositely on fluid and body, so the
+/// fluid's momentum and the body's change together, whatever the discretisation error of either.
+pub struct PairwiseBodyForce {
+    /// (fluid i, body particle w, Vᵢ V_w ∇ᵢW̃ᵢw).
+    pairs: Vec<(u32, u32, Vector2<f64>)>,
+}
+
+impl PairwiseBodyForce {
+    /// The pairs of `neighbours` (of each fluid particle among all) with a body particle (index ≥ `body_start`).
+    pub fn new(
+        neighbours: &NeighbourLists,
+        fluid_count: usize,
+        body_start: usize,
+        volume: f64,
+    ) -> Self {
+        let mut pairs = Vec::new();
+        for i in 0..fluid_count {
+            for nb in neighbours.of(i) {
+                if nb.j as usize >= body_start {
+                    let weight = nb.r_ij * (nb.dw_gradient * volume * volume);
+                    pairs.push((i as u32, nb.j, weight));
+                }
+            }
+        }
+        Self { pairs }
+    }
+
+    /// F for the pressure `pressure(k)` of each particle k (summed in a fixed order).
+    pub fn force(&self, pressure: impl Fn(usize) -> f64) -> Vector2<f64> {
+        let mut f = Vector2::zeros();
+        for &(i, w, weight) in &self.pairs {
+            f += weight * (pressure(i as usize) + pressure(w as usize));
         }
         f
     }

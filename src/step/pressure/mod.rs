@@ -12,10 +12,12 @@ use super::prediction::Prediction;
 use super::{Pass, PassTimings, StepContext};
 use crate::error::SimulationError;
 use crate::rigid_body::RigidBody;
+use crate::scene::BodyForce;
 use crate::scene::BodyMotion;
-use assembly::{assemble_anchored, PoissonInputs, PressureSystem};
+use assembly::{assemble_anchored, PoissonInputs, PressureSystem, NOT_AN_UNKNOWN};
 use body_load::{
     added_mass_from_responses, reaction_on_body, viscous_torque, BodyLoad, BodySurface,
+    PairwiseBodyForce,
 };
 use boundary_rows::BodyFrame;
 use nalgebra::{Matrix2, Vector2};
@@ -54,6 +56,8 @@ pub struct PressureInputs<'a> {
     pub estimate_added_mass: bool,
     /// The free-surface repulsion is on (its reaction on the body counts with the pressure load).
     pub repulsion_on: bool,
+    /// Measure the pairwise pressure load beside the one in use (`probes.pairwise_force`).
+    pub measure_pairwise: bool,
 }
 
 /// What the pressure pass produces.
@@ -140,6 +144,11 @@ pub fn solve_pressure(
     })?;
     let body = match &frame {
         Some(frame) => Some(timings.time(Pass::BodyLoad, || {
+            let pairwise = (inputs.measure_pairwise || numerics.body_force == BodyForce::Pairwise)
+                .then(|| {
+                    let fluid = &inputs.neighbours.fluid;
+                    PairwiseBodyForce::new(fluid, nf, previous.body_start, ctx.volume)
+                });
             let coupling = BodyCoupling {
                 ctx,
                 inputs,
@@ -147,6 +156,8 @@ pub fn solve_pressure(
                 solver: &solver,
                 frame,
                 surface: BodySurface::new(previous.layers, previous.body_start, frame.body.radius),
+                pairwise,
+                dirichlet_pressure: &dirichlet_pressure,
             };
             body_outcome(&coupling, &mut solution, &mut iterations)
         })?),
@@ -203,7 +214,7 @@ fn body_outcome(
         let refresh_every = ctx.numerics.added_mass_refresh.max(1) as u64;
         let refresh = !free || inputs.previous.steps % refresh_every == 0;
         let (responses, response_forces) = coupling.responses(refresh, free, iterations)?;
-        let base_force = coupling.force(solution, &|w| frame.g_minus_a(w, known_linear));
+        let base_force = coupling.force(solution, true, &|w| frame.g_minus_a(w, known_linear));
         let added = added_mass_from_responses(response_forces);
         if free {
             let load = base_force
@@ -230,8 +241,11 @@ fn body_outcome(
         }
         added_mass = Some(added);
     }
-    let pressure_load =
-        coupling.force(solution, &|w| frame.g_minus_a(w, linear_acceleration)) + contact_force;
+    let gma = |w: usize| frame.g_minus_a(w, linear_acceleration);
+    let pressure_load = coupling.force(solution, true, &gma) + contact_force;
+    let pressure_pairwise = coupling.pairwise.as_ref().map_or(Vector2::zeros(), |_| {
+        coupling.pairwise_force(solution, true) + contact_force
+    });
     let torque = if ctx.viscosity > 0.0 {
         let (rho0, volume) = (ctx.rest_density, ctx.volume);
         let positions = inputs.positions;
@@ -250,12 +264,17 @@ fn body_outcome(
             pressure: pressure_load,
             viscous: viscous_force,
             torque,
+            pressure_pairwise,
         },
         linear_acceleration,
         added_mass,
         responses: new_responses,
     })
 }
+
+/// The pressure responses to unit body accelerations along x and y (one value per unknown), and the
+/// forces they put on the body.
+type Responses = ([Vec<f64>; 2], [Vector2<f64>; 2]);
 
 /// What the body's side of the pressure pass works with: the step, the system and its solver, the body.
 struct BodyCoupling<'a> {
@@ -265,15 +284,40 @@ struct BodyCoupling<'a> {
     solver: &'a PressureSolver<'a>,
     frame: &'a BodyFrame<'a>,
     surface: BodySurface,
+    /// The fluid–body pairs, with `numerics.body_force = "pairwise"` or `probes.pairwise_force`.
+    pairwise: Option<PairwiseBodyForce>,
+    /// The given pressure of each fluid particle (the free surface and cut-off clusters).
+    dirichlet_pressure: &'a [f64],
 }
 
 impl BodyCoupling<'_> {
-    /// The body's load −∮ p n dΓ from `field` (one value per unknown), solved with g − a_w = `gma(w)`.
-    fn force(&self, field: &[f64], gma: &dyn Fn(usize) -> Vector2<f64>) -> Vector2<f64> {
+    /// The body's pressure load from `field` (one value per unknown), solved with g − a_w = `gma(w)`;
+    /// `with_given` adds the given pressures of the Dirichlet particles (not for a response field).
+    fn force(
+        &self,
+        field: &[f64],
+        with_given: bool,
+        gma: &dyn Fn(usize) -> Vector2<f64>,
+    ) -> Vector2<f64> {
+        if self.ctx.numerics.body_force == BodyForce::Pairwise {
+            return self.pairwise_force(field, with_given);
+        }
         let normals = self.inputs.previous.normals;
         let rho0 = self.ctx.rest_density;
         self.surface
             .force(self.system, field, normals, self.frame, rho0, gma)
+    }
+
+    /// The pairwise load ([`PairwiseBodyForce`]) of `field` (one value per unknown, with the given
+    /// pressures of the Dirichlet particles when `with_given`).
+    fn pairwise_force(&self, field: &[f64], with_given: bool) -> Vector2<f64> {
+        let pairwise = self.pairwise.as_ref().expect("built for pairwise forces");
+        let nf = self.inputs.divergence.len();
+        pairwise.force(|k| match self.system.unknown_of[k] {
+            NOT_AN_UNKNOWN if with_given && k < nf => self.dirichlet_pressure[k],
+            NOT_AN_UNKNOWN => 0.0,
+            u => field[u as usize],
+        })
     }
 
     /// The pressure responses pₓ, p_y to unit body accelerations along x and y (their rows carry
@@ -284,7 +328,7 @@ impl BodyCoupling<'_> {
         refresh: bool,
         free: bool,
         iterations: &mut u64,
-    ) -> Result<([Vec<f64>; 2], [Vector2<f64>; 2]), SimulationError> {
+    ) -> Result<Responses, SimulationError> {
         let (ctx, inputs) = (self.ctx, self.inputs);
         let body_start = inputs.previous.body_start;
         let mut responses = [Vec::new(), Vec::new()];
@@ -318,7 +362,7 @@ impl BodyCoupling<'_> {
                     .right_hand_side(nf, ctx.rest_density, false, gma);
                 *iterations += self.solver.solve(&rhs, &mut x, tolerance)?;
             }
-            forces[axis] = self.force(&x, &gma);
+            forces[axis] = self.force(&x, false, &gma);
             *response = x;
         }
         Ok((responses, forces))
