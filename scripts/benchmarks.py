@@ -18,6 +18,11 @@ Then the reference run (scenes/seed_rho500.toml, dx = 5 mm, t_end = 1 s) with 2 
 run at a time, for the performance budget and the thread scaling (--reference-only runs just these and keeps
 the other sections of the report from their cached runs).
 
+Then the cost of one step split by pass (examples/step_cost_by_pass.rs) for the still tank (also with the
+optional passes off), the sloshing tank, the buoyancy case and the reference drop in the water, at dx = 5 mm
+with 2 threads, one case at a time; --pass-cost-only measures just that and replaces its section of the
+existing report.
+
 Each run goes to out/benchmarks/<run>/ and is reused while its summary.json is there and was made by the
 same plunge binary (--fresh reruns). Peak memory is the run's maximum resident set (wait4 rusage).
 """
@@ -153,11 +158,16 @@ def main():
                     help="runs (e.g. greenhow_lin_dx2.5) that come from the cache only (whatever binary), never run")
     ap.add_argument("--fresh", action="store_true", help="rerun everything")
     ap.add_argument("--reference-only", action="store_true", help="run only the reference run (1 and 2 threads)")
+    ap.add_argument("--pass-cost-only", action="store_true",
+                    help="measure only the per-pass cost table and replace its section in the report")
     ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
     ap.add_argument("--report", type=Path, default=ROOT / "docs" / "benchmarks.md")
     args = ap.parse_args()
     if not args.plunge.is_file():
         subprocess.run(["cargo", "build", "--release", "-p", "plunge-cli"], cwd=ROOT, check=True)
+    if args.pass_cost_only:
+        replace_section(args.report, PASS_COST_TITLE, pass_cost_section(fresh=True))
+        return 0
     digest = binary_digest(args.plunge)
     spacings = [float(d) for d in args.dx.split(",")]
     cached_names = {n for n in args.cached.split(",") if n}
@@ -224,6 +234,7 @@ def write_report(args, records, spacings, finest, digest):
              f"at a time. Peak memory = the run's maximum resident set. A row ending in † was made by an earlier "
              f"binary (its digest follows) and reused from the cache of out/benchmarks/.", ""]
     lines += reference_section(records, digest)
+    lines += pass_cost_section(fresh=args.fresh)
     lines += optimisation_log()
     for case in SWEPT_CASES:
         lines += [f"## {case}", "", f"error: {ERROR_LABEL[case]}" + (
@@ -261,6 +272,45 @@ def write_report(args, records, spacings, finest, digest):
         lines += ["## Error against wall time", "", f"![error against wall time]({image})", ""]
     args.report.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.report}")
+
+
+PASS_COST_TITLE = "## Cost of one step by pass, dx = 5 mm"
+
+
+def pass_cost_section(fresh):
+    """The per-pass cost table of examples/step_cost_by_pass.rs (cached in out/benchmarks/ unless fresh)."""
+    cache = OUT / "step_cost_by_pass.md"
+    if fresh or not cache.is_file():
+        subprocess.run(["cargo", "build", "--release", "--example", "step_cost_by_pass"], cwd=ROOT, check=True)
+        table = subprocess.run([str(ROOT / "target" / "release" / "examples" / "step_cost_by_pass"),
+                                "--dx", "0.005", "--steps", "40", "--threads", "2"],
+                               cwd=ROOT, check=True, capture_output=True, text=True).stdout
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                                text=True).stdout.strip()
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        cache.write_text(f"<!-- commit {commit}, {time.strftime('%Y-%m-%d')} -->\n" + table)
+    body = cache.read_text().rstrip("\n").split("\n")
+    stamp = body[0].removeprefix("<!-- ").removesuffix(" -->")
+    return [PASS_COST_TITLE, "",
+            f"Mean wall time per step in ms over 40 steps taken with the solver's own Δt, 2 threads, one case at "
+            f"a time (`cargo run --release --example step_cost_by_pass`; {stamp}). \"—\": the scene does not need "
+            f"the pass and it is not run (no body: no body load and no body pass; ν = 0 with no numerical viscosity "
+            f"and no repulsion: the prediction is g Δt alone; no shifting). The reference drop is measured from "
+            f"t = 0.40 s, with the cylinder in the water; its body load includes the two added-mass response "
+            f"solves of every fourth step.", "", *body[1:], ""]
+
+
+def replace_section(report, title, lines):
+    """Replaces the section headed `title` of the report (up to the next `## `), or appends it."""
+    text = report.read_text().split("\n") if report.is_file() else []
+    if title in text:
+        start = text.index(title)
+        end = next((k for k in range(start + 1, len(text)) if text[k].startswith("## ")), len(text))
+        text[start:end] = lines
+    else:
+        text += [""] + lines
+    report.write_text("\n".join(text).rstrip("\n") + "\n")
+    print(f"wrote {report}")
 
 
 def made_by(rec, digest):

@@ -190,6 +190,13 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "damping ratio ζ of a dashpot on the repelled pair's normal relative velocity (1 = critical, \
          0 = bare spring, which pumps energy into sloshing water)",
     ),
+    key(
+        "free_surface.repulsion_pairs",
+        "",
+        "the pairs the repulsion acts on: `surface` (pairs with a free-surface particle, the seed's recipe; \
+         a close pair whose particle becomes a surface particle releases ½K(r₀ − r)² no work stored) or \
+         `all` (every pair closer than r₀: a potential that never switches on or off)",
+    ),
     key("run.t_end", "s", "end time"),
     key(
         "run.output_interval",

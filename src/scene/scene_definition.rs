@@ -224,6 +224,20 @@ pub struct FreeSurface {
     /// pair closer than r₀ releases ½K(r₀ − r)² when one of them becomes a surface particle: undamped, that
     /// pumps energy into sloshing water (measured: +50 J in 1.1 s on a 395 J tank).
     pub repulsion_damping: f64,
+    /// Which pairs the repulsion acts on (default `surface`).
+    pub repulsion_pairs: RepulsionPairs,
+}
+
+/// Which pairs of particles the free-surface repulsion acts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum RepulsionPairs {
+    /// Pairs with a free-surface particle (the seed's recipe). A pair closer than r₀ whose particle
+    /// becomes a surface particle releases ½K(r₀ − r)² that no work stored: the spring switches on.
+    #[default]
+    Surface,
+    /// Every pair closer than r₀: a potential that never switches, so what it releases it stored.
+    All,
 }
 
 impl Default for FreeSurface {
@@ -232,6 +246,7 @@ impl Default for FreeSurface {
             repulsion_stiffness: 2.0e5,
             repulsion_range: 0.8,
             repulsion_damping: 1.0,
+            repulsion_pairs: RepulsionPairs::Surface,
         }
     }
 }

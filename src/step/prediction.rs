@@ -1,7 +1,7 @@
 //! Pass 3: the prediction u* = uⁿ + Δt (g + ν∇²u + f_rep), everything but the pressure.
 
 use super::StepContext;
-use crate::scene::FreeSurface;
+use crate::scene::{FreeSurface, RepulsionPairs};
 use crate::solver::neighbour_search::{Neighbour, NeighbourLists};
 use nalgebra::Vector2;
 use rayon::prelude::*;
@@ -18,6 +18,8 @@ pub struct Repulsion {
     pub damping_fluid: f64,
     /// c = ζ 2√K against a boundary particle.
     pub damping_boundary: f64,
+    /// It acts on every close pair, not only on pairs with a free-surface particle.
+    pub all_pairs: bool,
 }
 
 impl Repulsion {
@@ -29,6 +31,7 @@ impl Repulsion {
             range: settings.repulsion_range * dx,
             damping_fluid: zeta * (2.0 * k).sqrt(),
             damping_boundary: zeta * 2.0 * k.sqrt(),
+            all_pairs: settings.repulsion_pairs == RepulsionPairs::All,
         }
     }
 
@@ -37,7 +40,7 @@ impl Repulsion {
     }
 
     /// The repulsion on fluid particle `i` from its neighbour `nb`: (K(r₀ − r) − c (uᵢ − uⱼ)·e) e with
-    /// e = rᵢⱼ/r, on a pair with a free-surface particle closer than r₀ (`free_surface` has one flag per
+    /// e = rᵢⱼ/r, on a pair closer than r₀ with a free-surface particle (or any, with `all_pairs`) (`free_surface` has one flag per
     /// fluid particle; `velocity` covers all particles); `None` when it does not act.
     #[inline]
     pub fn push(
@@ -50,7 +53,7 @@ impl Repulsion {
         let j = nb.j as usize;
         let nf = free_surface.len();
         let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
-        if !(self.is_on() && surface_pair) {
+        if !(self.is_on() && (surface_pair || self.all_pairs)) {
             return None;
         }
         let r = nb.r_ij.norm();
