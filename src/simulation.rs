@@ -181,9 +181,10 @@ impl Simulation {
             time: 0.0,
             steps: 0,
             free_surface: vec![false; particles.fluid_count],
-            // Hydrostatic to start with: ∇p = −ρ₀ g.
+            // Hydrostatic to start with: ∇p = ρ₀ g, pointing down (this said −ρ₀ g up to 118c9e7, which
+            // gave the first step no surface pressure and the wrong sign of the Laplacian's correction).
             pressure_gradient: vec![
-                Vector2::new(0.0, scene.fluid.density * scene.fluid.gravity);
+                Vector2::new(0.0, -scene.fluid.density * scene.fluid.gravity);
                 particles.fluid_count
             ],
             particles,
@@ -499,7 +500,7 @@ impl Simulation {
         });
         // 2. The free surface (∇·r below a threshold) and its given pressure.
         let surface = timings.time(Pass::FreeSurface, || {
-            detect_free_surface(&ctx, &nl.fluid, previous.gradient)
+            detect_free_surface(&ctx, &nl.fluid, previous.gradient, body_start)
         });
         // 3. Prediction u* = u + Δt (g + ν∇²u + repulsion).
         let prediction = timings.time(Pass::Prediction, || {

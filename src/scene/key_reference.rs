@@ -113,9 +113,9 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "numerics.density_invariance",
         "",
         "weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence \
-         source, applied where the kernel support is full (∇·r ≥ free_surface_threshold + 0.3); 0 uses the \
-         divergence alone. 0.02 stops the particles' volume drift of long runs but moves the dam-break front \
-         further ahead of the experiments (the README's validation summary)",
+         source, applied where the kernel support is full of fluid and walls (∇·r ≥ free_surface_threshold \
+         + 0.3, no body particle in reach); it stops the particles' volume drift, which otherwise raises the \
+         settled wall loads and feeds the water energy (docs/validation.md); 0 uses the divergence alone",
     ),
     key(
         "numerics.added_mass_refresh",

@@ -138,11 +138,12 @@ pub struct Numerics {
     pub ppe_max_iterations: usize,
     /// Weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence
     /// source, applied where the kernel support is full (∇·r ≥ free_surface_threshold + 0.3); 0 uses the
-    /// divergence alone (default 0). The divergence source alone lets the particles' volume drift: after the
-    /// density-500 drop at dx 10 mm the water had expanded by 4 % in 3 s and the settled wall load was 8 %
-    /// above hydrostatics, and the sloshing tank gains 4.7 J/m of potential energy in 3 s the same way; γ =
-    /// 0.02 holds the volume (wall load +1.2 %, sloshing energy falls by 1.7 J/m) but moves the dam-break
-    /// front further ahead of the experiments (the README's validation summary), so it is not yet the default.
+    /// divergence alone (default 0.02). The divergence source alone lets the particles' volume drift: after
+    /// the density-500 drop at dx 10 mm the water had expanded by 4 % in 3 s and the settled wall load was
+    /// 8 % above hydrostatics, and the sloshing tank gained 4.2 J/m of potential energy in 3 s the same way
+    /// (the energy a driven cylinder put into the water rose by about 1 J/m per period). With γ = 0.02 (and
+    /// the repulsion on all close pairs) the settled wall load of that drop is within 0.3 % and the
+    /// sloshing tank's energy only falls (docs/validation.md).
     pub density_invariance: f64,
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
     /// many steps and reuses them in between; 1 solves them every step (default 4).
@@ -195,7 +196,7 @@ impl Default for Numerics {
             preconditioner: PreconditionerChoice::Ilu0,
             ilu_blocks: 4,
             ppe_max_iterations: 2000,
-            density_invariance: 0.0,
+            density_invariance: 0.02,
             added_mass_refresh: 4,
             response_tolerance: 1e-3,
             artificial_viscosity: 0.005,
@@ -224,7 +225,7 @@ pub struct FreeSurface {
     /// pair closer than r₀ releases ½K(r₀ − r)² when one of them becomes a surface particle: undamped, that
     /// pumps energy into sloshing water (measured: +50 J in 1.1 s on a 395 J tank).
     pub repulsion_damping: f64,
-    /// Which pairs the repulsion acts on (default `surface`).
+    /// Which pairs the repulsion acts on (default `all`; `surface` is the seed's recipe).
     pub repulsion_pairs: RepulsionPairs,
 }
 
@@ -233,10 +234,14 @@ pub struct FreeSurface {
 #[serde(rename_all = "snake_case")]
 pub enum RepulsionPairs {
     /// Pairs with a free-surface particle (the seed's recipe). A pair closer than r₀ whose particle
-    /// becomes a surface particle releases ½K(r₀ − r)² that no work stored: the spring switches on.
-    #[default]
+    /// becomes a surface particle releases ½K(r₀ − r)² that no work stored: the spring switches on. Around
+    /// a driven cylinder (scenes/driven_cylinder.toml, dx 10 mm) it did +47.7 J/m of work on the water in
+    /// 10 periods against the body's +1.2 J/m, and the force turned to noise from the third period.
     Surface,
-    /// Every pair closer than r₀: a potential that never switches, so what it releases it stored.
+    /// Every pair closer than r₀ (the default): a potential that never switches, so what it releases it
+    /// stored. In a healthy lattice no pair is that close, so it acts only where particles cluster; the
+    /// same driven cylinder's repulsion work stays within ±0.03 J/m.
+    #[default]
     All,
 }
 
@@ -246,7 +251,7 @@ impl Default for FreeSurface {
             repulsion_stiffness: 2.0e5,
             repulsion_range: 0.8,
             repulsion_damping: 1.0,
-            repulsion_pairs: RepulsionPairs::Surface,
+            repulsion_pairs: RepulsionPairs::All,
         }
     }
 }

@@ -29,10 +29,17 @@ pub struct SurfaceDetection {
 /// Phys. 227:8417) and, when the density-invariant source is on, measures the summation density
 /// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
 /// exactly. The surface particles' pressure comes from `previous_gradient`, last step's ∇p.
+///
+/// Within a kernel support of the free surface, and where the support holds a body particle (index ≥
+/// `body_start`), the density is taken as ρ₀ (see [`surface_band_at_rest_density`]): for the body, the
+/// body's rings are not on the fluid's lattice, so the sum there is biased (a fixed cylinder in still
+/// water with γ = 0.02 and the density measured up to the body: the water rose by 0.88 J/m of potential
+/// energy within 0.3 s, dx = 10 mm, while the still tank stayed within 0.04 J/m).
 pub fn detect_free_surface(
     ctx: &StepContext,
     neighbours: &NeighbourLists,
     previous_gradient: &[Vector2<f64>],
+    body_start: usize,
 ) -> SurfaceDetection {
     let lattice_sum = ctx.lattice_sum;
     let fluid_count = previous_gradient.len();
@@ -46,14 +53,16 @@ pub fn detect_free_surface(
         .map(|i| {
             let mut sum_w = self_weight;
             let mut div_r = 0.0;
+            let mut near_body = false;
             for nb in neighbours.of(i) {
                 sum_w += nb.w;
                 div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
+                near_body |= nb.j as usize >= body_start;
             }
-            // Near the free surface the summation density is low because the support is cut, and the
-            // density-invariant source would squeeze the surface layers together: ρ₀ there.
-            let rho = if div_r < near_threshold {
-                rest_density
+            // Where the support holds a body particle, the density is taken as ρ₀ (the value is marked
+            // negative here and set below, with the surface band).
+            let rho = if near_body {
+                -1.0
             } else {
                 rest_density * sum_w / lattice_sum
             };
@@ -61,6 +70,11 @@ pub fn detect_free_surface(
         })
         .unzip();
     let free_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold).collect();
+    let density = if with_density {
+        surface_band_at_rest_density(neighbours, density, &free_surface, rest_density)
+    } else {
+        Vec::new()
+    };
     let pressure = if ctx.numerics.surface_pressure_offset {
         let half_dx = 0.5 * ctx.dx;
         surface_pressure(
@@ -76,10 +90,39 @@ pub fn detect_free_surface(
     SurfaceDetection {
         near_surface: divergence_r.iter().map(|&d| d < near_threshold).collect(),
         free_surface,
-        density: if with_density { density } else { Vec::new() },
+        density,
         divergence_r,
         pressure,
     }
+}
+
+/// Sets ρ₀ as the density of every fluid particle with a free-surface particle (or itself one) in its
+/// support, and of those marked negative (a body particle in reach). Everywhere there the kernel support
+/// is cut or biased, and the density-invariant source would squeeze the particles together: at the top of
+/// the still tank the third row below the surface (∇·r ≈ 1.9, over the near-surface threshold) has a cut
+/// support, and measuring its density drove single particles to 0.25 m/s within 0.15 s (dx 10 mm).
+fn surface_band_at_rest_density(
+    neighbours: &NeighbourLists,
+    density: Vec<f64>,
+    free_surface: &[bool],
+    rest_density: f64,
+) -> Vec<f64> {
+    let nf = free_surface.len();
+    (0..nf)
+        .into_par_iter()
+        .map(|i| {
+            let in_band = free_surface[i]
+                || neighbours
+                    .of(i)
+                    .iter()
+                    .any(|nb| (nb.j as usize) < nf && free_surface[nb.j as usize]);
+            if in_band || density[i] < 0.0 {
+                rest_density
+            } else {
+                density[i]
+            }
+        })
+        .collect()
 }
 
 /// The pressure a free-surface particle carries. It lies about dx/2 inside the surface, so its pressure

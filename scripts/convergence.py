@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""Convergence of the force and the entry in Δt and dx: writes the section "Convergence" of docs/validation.md
+and docs/images/convergence_greenhow_lin.png.
+
+    .venv/bin/python scripts/convergence.py [--dx 10,5] [--cfl 0.2,0.1,0.05] [--driven-dx 10] [--fresh]
+
+- Greenhow & Lin (scenes/greenhow_lin_rho500.toml) at every dx and Courant number: penetration at 0.12 s and
+  its RMS difference up to 0.12 s from the boundary-element curve (Sun & Faltinsen 2006) and the experiment.
+- The driven cylinder (scenes/driven_cylinder.toml), horizontal and vertical, 2 and 3 Hz, 1 cm: per period
+  the fit F = −Ca ρπr² a + B v + c (scripts/driven_cylinder.py), and the fluid's energy against the body's work.
+Runs go to out/convergence/<name>/ and are reused while their summary.json is there (--fresh reruns), one at a
+time with 2 solver threads. Every figure is computed from the runs' own outputs.
+"""
+import argparse
+import csv
+import importlib.util
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "out" / "convergence"
+REPORT = ROOT / "docs" / "validation.md"
+TITLE = "## Convergence in Δt and dx, and the driven cylinder"
+
+spec = importlib.util.spec_from_file_location("driven", ROOT / "scripts" / "driven_cylinder.py")
+driven = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(driven)
+
+
+def load_curve(path):
+    rows = [l for l in open(path) if not l.startswith("#")]
+    return np.array([[float(r["t_s"]), float(r["H_m"])] for r in csv.DictReader(rows)])
+
+
+def run(plunge, name, scene, sets, fresh):
+    out = OUT / name
+    if fresh or not (out / "summary.json").is_file():
+        cmd = [str(plunge), "run", scene, "--out", str(out), "--no-snapshots", "--no-plots",
+               "--set", "numerics.threads=2"] + [a for s in sets for a in ("--set", s)]
+        print("running", name, flush=True)
+        subprocess.run(cmd, cwd=ROOT, check=False, stdout=subprocess.DEVNULL)
+    return out
+
+
+def series(out):
+    with open(out / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def greenhow_lin(plunge, spacings, cfls, fresh):
+    bem = load_curve(ROOT / "data" / "sun_faltinsen_2006_bem_rho500_penetration.csv")
+    exp = load_curve(ROOT / "data" / "greenhow_lin_1983_rho500_penetration.csv")
+    table = {}
+    for dx in spacings:
+        for cfl in cfls:
+            name = f"gl_dx{dx:g}_cfl{cfl:g}"
+            out = run(plunge, name, "scenes/greenhow_lin_rho500.toml",
+                      [f"numerics.dx={dx / 1000}", f"numerics.cfl={cfl}", "run.picture_times=[]"], fresh)
+            ts = series(out)
+            t, h = ts["t"], ts["penetration"]
+
+            def rms(ref):
+                sel = (ref[:, 0] > 0) & (ref[:, 0] <= min(0.12, t[-1]) + 1e-9)
+                return math.sqrt(np.mean((np.interp(ref[sel, 0], t, h) - ref[sel, 1]) ** 2))
+
+            summary = json.loads((out / "summary.json").read_text())
+            table[(dx, cfl)] = dict(h012=float(np.interp(0.12, t, h)), bem=rms(bem), exp=rms(exp),
+                                    steps=summary.get("steps"), wall=summary.get("wall_time_s"), t=t, h=h)
+    return table, bem, exp
+
+
+def driven_runs(plunge, spacings, fresh):
+    rows = []
+    for dx in spacings:
+        for axis, amplitude in (("x", "[0.01, 0.0]"), ("y", "[0.0, 0.01]")):
+            for frequency in (3.0, 2.0):
+                name = f"driven_dx{dx:g}_{axis}_{frequency:g}hz"
+                out = run(plunge, name, "scenes/driven_cylinder.toml",
+                          [f"numerics.dx={dx / 1000}", f"body.oscillation_amplitude={amplitude}",
+                           f"body.oscillation_frequency={frequency}", f"run.t_end={10 / frequency}"], fresh)
+                ts = series(out)
+                periods = driven.fit_periods(ts, axis, frequency, 0.055)
+                en = driven.energy(ts)
+                later = periods[1:]
+                rows.append(dict(dx=dx, axis=axis, f=frequency,
+                                 worst=max(p["unexplained"] for p in later),
+                                 ca=np.mean([p["Ca"] for p in later]),
+                                 ca_spread=np.std([p["Ca"] for p in later]),
+                                 excess=float(np.max(en["excess"])) if en else math.nan,
+                                 excess_t=float(en["t"][int(np.argmax(en["excess"]))]) if en else math.nan,
+                                 per_period=[p["unexplained"] for p in periods]))
+    return rows
+
+
+def potential_flow():
+    """Ca along x and y from scripts/potential_flow_added_mass.py (linearised free surface at 3 and 2 Hz)."""
+    spec = importlib.util.spec_from_file_location("pf", ROOT / "scripts" / "potential_flow_added_mass.py")
+    pf = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pf)
+    out = {}
+    for f in (3.0, 2.0):
+        k = (2 * math.pi * f) ** 2 / 9.81
+        out[f] = pf.added_mass([0.5, 0.15], 0.055, 1.0, 0.3, 5e-3, 128, k)
+    out["inf"] = pf.added_mass([0.5, 0.15], 0.055, 1.0, 0.3, 5e-3, 128, math.inf)
+    return out
+
+
+def plot(table, bem, exp, spacings, cfls):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for (dx, cfl), r in sorted(table.items()):
+        sel = r["t"] <= 0.13
+        ax.plot(r["t"][sel], r["h"][sel], label=f"dx {dx:g} mm, Courant {cfl:g}", lw=1)
+    ax.plot(bem[:, 0], bem[:, 1], "k--", label="boundary elements (Sun & Faltinsen 2006)")
+    ax.plot(exp[:, 0], exp[:, 1], "ko", label="experiment (Greenhow & Lin 1983)")
+    ax.set_xlabel("t after contact [s]")
+    ax.set_ylabel("penetration [m]")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    path = ROOT / "docs" / "images" / "convergence_greenhow_lin.png"
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return path.relative_to(ROOT / "docs")
+
+
+def section(table, bem, exp, spacings, cfls, driven_rows, pf, image, commit):
+    lines = [TITLE, "",
+             f"Generated by `scripts/convergence.py` (commit `{commit}`, default scheme: repulsion on all close "
+             f"pairs, density-invariant source γ = 0.02); every figure from the runs' own outputs.", "",
+             "### Greenhow & Lin: penetration at 0.12 s, and RMS difference up to 0.12 s", "",
+             "dx [mm] | Courant | steps | H(0.12 s) [m] | change from the larger Δt [mm] | RMS vs boundary elements [mm] | RMS vs experiment [mm]",
+             "---: | ---: | ---: | ---: | ---: | ---: | ---:"]
+    for dx in spacings:
+        previous = None
+        for cfl in cfls:
+            r = table[(dx, cfl)]
+            change = "" if previous is None else f"{(r['h012'] - previous) * 1e3:+.2f}"
+            lines.append(f"{dx:g} | {cfl:g} | {r['steps']} | {r['h012']:.4f} | {change} | {r['bem'] * 1e3:.2f} | "
+                         f"{r['exp'] * 1e3:.2f}")
+            previous = r["h012"]
+    lines += ["", f"Boundary-element curve at 0.12 s: {np.interp(0.12, bem[:, 0], bem[:, 1]):.4f} m.", "",
+              f"![Greenhow & Lin penetration]({image})", "",
+              "### The driven cylinder: centre (0.5, 0.15) m, 1 cm amplitude, 10 periods", "",
+              "Potential flow (scripts/potential_flow_added_mass.py, boundary elements in this basin, linearised free "
+              "surface): Ca_x = {:.3f} / {:.3f}, Ca_y = {:.3f} / {:.3f} at 3 / 2 Hz ({:.3f}, {:.3f} in the "
+              "high-frequency limit φ = 0).".format(pf[3.0][0], pf[2.0][0], pf[3.0][1], pf[2.0][1], pf["inf"][0],
+                                                     pf["inf"][1]), "",
+              "dx [mm] | axis | f [Hz] | Ca (mean of periods 2–10 ± std) | worst unexplained fraction, periods 2–10 | "
+              "max of fluid energy change − body work [J/m] (at t) | unexplained per period",
+              "---: | --- | ---: | ---: | ---: | ---: | ---"]
+    for r in driven_rows:
+        lines.append(f"{r['dx']:g} | {r['axis']} | {r['f']:g} | {r['ca']:.3f} ± {r['ca_spread']:.3f} | "
+                     f"{r['worst']:.3f} | {r['excess']:+.3f} ({r['excess_t']:.2f} s) | "
+                     + " ".join(f"{u:.2f}" for u in r["per_period"]))
+    return lines + [""]
+
+
+def replace_section(report, title, lines):
+    text = report.read_text().split("\n") if report.is_file() else []
+    if title in text:
+        start = text.index(title)
+        end = next((k for k in range(start + 1, len(text)) if text[k].startswith("## ")), len(text))
+        text[start:end] = lines
+    else:
+        text += [""] + lines
+    report.write_text("\n".join(text).rstrip("\n") + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--dx", default="10,5")
+    ap.add_argument("--cfl", default="0.2,0.1,0.05")
+    ap.add_argument("--driven-dx", default="10")
+    ap.add_argument("--fresh", action="store_true")
+    ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
+    args = ap.parse_args()
+    spacings = [float(d) for d in args.dx.split(",")]
+    cfls = [float(c) for c in args.cfl.split(",")]
+    table, bem, exp = greenhow_lin(args.plunge, spacings, cfls, args.fresh)
+    rows = driven_runs(args.plunge, [float(d) for d in args.driven_dx.split(",") if d], args.fresh)
+    image = plot(table, bem, exp, spacings, cfls)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                            text=True).stdout.strip()
+    lines = section(table, bem, exp, spacings, cfls, rows, potential_flow(), image, commit)
+    replace_section(REPORT, TITLE, lines)
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
