@@ -80,7 +80,6 @@ fn check(overrides: &[&str], axis: usize, label: &str) {
     let periods = 4.0;
     let samples = run(overrides, periods, axis);
     let period = 1.0 / 3.0;
-    let mut results: Vec<(f64, f64)> = Vec::new();
     for k in 1..periods as usize {
         let window: Vec<&Sample> = samples
             .iter()
