@@ -490,8 +490,8 @@ impl Simulation {
         let (nf, body_start) = (p.fluid_count, p.body_start);
         let positions = p.position.clone();
         let previous = st.previous_step();
-        let on = self.scene.probes.energy_budget;
         let mass = ctx.rest_density * ctx.volume;
+        let on = self.scene.probes.energy_budget;
         let mut probe = BudgetProbe::new(on, st.energy_budget, mass, ctx.gravity, dt);
 
         // 1. Neighbours of the start-of-step positions.
@@ -537,10 +537,9 @@ impl Simulation {
         probe.correction(&prediction.velocity, &corrected.velocity);
         let particles = &mut st.particles;
         particles.velocity[..nf].copy_from_slice(&corrected.velocity);
-        let before = probe.energy(&particles.position[..nf], &corrected.velocity);
-        move_particles(&mut particles.position[..nf], &corrected.velocity, dt);
-        let after = probe.energy(&particles.position[..nf], &corrected.velocity);
-        probe.moved(MovingPass::Motion, before, after);
+        probe.moving(MovingPass::Motion, particles, nf, |p| {
+            move_particles(&mut p.position[..nf], &corrected.velocity, dt)
+        });
         particles.pressure = outcome.pressure;
         // 7. The body moves with its acceleration and carries its particles.
         if let (Some(b), Some(body)) = (st.body.as_mut(), outcome.body) {
@@ -556,21 +555,21 @@ impl Simulation {
         }
         // 8. Shifting, which keeps the particles evenly spread.
         if numerics.shifting && numerics.shifting_coefficient > 0.0 {
-            let before = probe.energy(&particles.position[..nf], &particles.velocity[..nf]);
-            timings.time(Pass::Shifting, || {
-                let (x, u) = (&mut particles.position, &particles.velocity);
-                shift_particles(&ctx, &nl.fluid, x, u, &surface.near_surface)
+            probe.moving(MovingPass::Shifting, particles, nf, |p| {
+                let near = &surface.near_surface;
+                timings.time(Pass::Shifting, || {
+                    shift_particles(&ctx, &nl.fluid, &mut p.position, &p.velocity, near)
+                })
             });
-            let after = probe.energy(&particles.position[..nf], &particles.velocity[..nf]);
-            probe.moved(MovingPass::Shifting, before, after);
         }
         // 9. The safety net: particles back inside the walls and outside the body.
-        let (x, u) = (&mut particles.position[..nf], &mut particles.velocity[..nf]);
-        let before = probe.energy(x, u);
-        st.particles_reflected += timings.time(Pass::Safety, || {
-            apply_safety_net(st.body.as_ref(), x, u, width, ctx.dx, ctx.time + dt)
+        let body = st.body.as_ref();
+        st.particles_reflected += probe.moving(MovingPass::Safety, particles, nf, |p| {
+            let (x, u) = (&mut p.position[..nf], &mut p.velocity[..nf]);
+            timings.time(Pass::Safety, || {
+                apply_safety_net(body, x, u, width, ctx.dx, ctx.time + dt)
+            })
         })?;
-        probe.moved(MovingPass::Safety, before, probe.energy(x, u));
         st.energy_budget = probe.budget();
         st.record_step(dt, surface.free_surface, corrected, outcome.iterations);
         Ok(())

@@ -15,6 +15,7 @@
 //! flow without numerical sources ΔE ≤ body work: a pass whose sum exceeds what physics allows for it (a
 //! positive pressure work beyond the body's, a positive shifting or safety term) is an energy source.
 
+use crate::particles::Particles;
 use crate::solver::parallel::ordered_sum;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -169,6 +170,23 @@ impl BudgetProbe {
                 MovingPass::Safety => self.budget.safety += change,
             }
         }
+    }
+
+    /// Runs the pass `f`, which moves the particles, and records the change of the fluid's energy over it
+    /// (the fluid particles are the first `fluid_count`).
+    pub fn moving<R>(
+        &mut self,
+        pass: MovingPass,
+        particles: &mut Particles,
+        fluid_count: usize,
+        f: impl FnOnce(&mut Particles) -> R,
+    ) -> R {
+        let nf = fluid_count;
+        let before = self.energy(&particles.position[..nf], &particles.velocity[..nf]);
+        let result = f(particles);
+        let after = self.energy(&particles.position[..nf], &particles.velocity[..nf]);
+        self.moved(pass, before, after);
+        result
     }
 
     /// The body's work on the fluid over the step, −F·(vⁿ + vⁿ⁺¹)/2 Δt.
