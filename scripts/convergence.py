@@ -98,6 +98,30 @@ def driven_runs(plunge, spacings, fresh):
     return rows
 
 
+SEED = ['free_surface.repulsion_pairs="surface"', "numerics.density_invariance=0"]
+
+
+def budgets(plunge, fresh):
+    """The energy budget (probes.energy_budget) of the driven cylinder (3 Hz, x, dx 10 mm) and of the 3 s
+    density-500 drop (dx 10 mm), with the seed's recipe and with the default scheme."""
+    rows = []
+    cases = [("driven cylinder, 10 periods", "scenes/driven_cylinder.toml", ["numerics.dx=0.01"]),
+             ("drop ρ 500, 3 s", "scenes/seed_rho500.toml",
+              ["numerics.dx=0.01", "run.t_end=3.0", "run.output_interval=0.01", "probes.energy_budget=true",
+               "run.picture_times=[]"])]
+    for label, scene, sets in cases:
+        for scheme, extra in (("seed (surface pairs, γ = 0)", SEED), ("default", [])):
+            name = ("driven" if "driven" in scene else "drop500") + ("_seed" if extra else "_default") + "_budget"
+            ts = series(run(plunge, name, scene, sets + extra, fresh))
+            e = ts["kinetic_energy"] + ts["potential_energy"]
+            work = {k[5:]: ts[k][-1] for k in ts if k.startswith("work_")}
+            body_e = ts["body_energy"] - ts["body_energy"][0] if "body_energy" in ts else 0 * e
+            total = e - e[0] + body_e
+            rows.append(dict(case=label, scheme=scheme, work=work, change=e[-1] - e[0],
+                             max_total=float(np.max(total)), free="drop" in name))
+    return rows
+
+
 def potential_flow():
     """Ca along x and y from scripts/potential_flow_added_mass.py (linearised free surface at 3 and 2 Hz)."""
     spec = importlib.util.spec_from_file_location("pf", ROOT / "scripts" / "potential_flow_added_mass.py")
@@ -163,6 +187,21 @@ def section(table, bem, exp, spacings, cfls, driven_rows, pf, image, commit):
     return lines + [""]
 
 
+def budget_lines(rows):
+    keys = ["gravity", "viscosity", "repulsion", "pressure", "motion", "shifting", "safety", "body"]
+    lines = ["### Where the energy came from: the work of each pass on the water [J/m]", "",
+             "`probes.energy_budget`: the fluid's energy change split by pass of the step (their sum is the change "
+             "exactly); `body` is the work the body did on the water. The seed's repulsion acts on pairs with a "
+             "free-surface particle and switches on when a particle becomes one, releasing ½K(r₀ − r)² nobody "
+             "stored; the default lets it act on every close pair (a potential), and holds the volume with γ = 0.02.",
+             "", "case | scheme | " + " | ".join(keys) + " | fluid ΔE | max of (fluid + body) − initial",
+             "--- | --- | " + " | ".join("---:" for _ in keys) + " | ---: | ---:"]
+    for r in rows:
+        lines.append(f"{r['case']} | {r['scheme']} | " + " | ".join(f"{r['work'].get(k, math.nan):+.2f}" for k in keys)
+                     + f" | {r['change']:+.2f} | " + (f"{r['max_total']:+.3f}" if r["free"] else "–"))
+    return lines + [""]
+
+
 def replace_section(report, title, lines):
     text = report.read_text().split("\n") if report.is_file() else []
     if title in text:
@@ -190,6 +229,7 @@ def main():
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip()
     lines = section(table, bem, exp, spacings, cfls, rows, potential_flow(), image, commit)
+    lines += budget_lines(budgets(args.plunge, args.fresh))
     replace_section(REPORT, TITLE, lines)
     print("\n".join(lines))
     return 0

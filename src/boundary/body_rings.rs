@@ -17,10 +17,13 @@ pub fn body_ring_offsets(radius: f64, dx: f64, layers: usize) -> Vec<(Vector2<f6
             break;
         }
         let count = ((2.0 * PI * ring_radius / dx).round() as usize).max(1);
-        // Stagger alternate rings by half a spacing, as a lattice would be.
+        // Stagger alternate rings by half a spacing, as a lattice would be. Counting the angles from the
+        // top makes every ring mirror-symmetric about the vertical axis whatever the parity of its count
+        // (from θ = 0, rings of 31, 25, 19 particles at dx = 10 mm were not, and a cylinder dropped on the
+        // basin's centre line drifted sideways: left and right wall loads 6–25 % apart by 1.5 s).
         let phase = if k % 2 == 0 { 0.0 } else { 0.5 };
         for m in 0..count {
-            let angle = 2.0 * PI * (m as f64 + phase) / count as f64;
+            let angle = 0.5 * PI + 2.0 * PI * (m as f64 + phase) / count as f64;
             offsets.push((
                 Vector2::new(ring_radius * angle.cos(), ring_radius * angle.sin()),
                 k as u8,
