@@ -149,6 +149,8 @@ struct Drop {
     max_wall_load: f64,
     runup_peak_time: f64,
     load_peak_time: f64,
+    /// When the cylinder reached the floor (the run stops there with `BodyLeftBasin`), if it did.
+    floor_contact: Option<f64>,
 }
 
 fn drop(text: &str, dx: &str, t_end: f64) -> Drop {
@@ -161,11 +163,21 @@ fn drop(text: &str, dx: &str, t_end: f64) -> Drop {
         max_wall_load: 0.0,
         runup_peak_time: 0.0,
         load_peak_time: 0.0,
+        floor_contact: None,
     };
     let mut t = 0.0;
     while t < t_end - 1e-9 {
         t += 0.01;
-        sim.advance_to(t).unwrap();
+        match sim.advance_to(t) {
+            Ok(_) => {}
+            Err(SimulationError::BodyLeftBasin { time, reason, .. })
+                if reason.contains("floor") =>
+            {
+                d.floor_contact = Some(time);
+                break;
+            }
+            Err(e) => panic!("drop stopped at {t} s: {e}"),
+        }
         let o = sim.observables();
         let b = o.body.unwrap();
         assert!(
@@ -230,16 +242,24 @@ fn the_three_reference_drops_tell_the_reference_story() {
         heavy.max_penetration > medium.max_penetration
             && medium.max_penetration > light.max_penetration
     );
+    // Only the heaviest may reach the floor of the 0.3 m basin (it does at dx = 10 mm, t = 0.677 s, and at
+    // 5 mm: docs/validation.md); the run stops there, so its first waves are compared only if it stopped
+    // after they passed the walls.
+    assert!(light.floor_contact.is_none() && medium.floor_contact.is_none());
     // The run-up of the waves the entry makes (they reach the walls about 0.3 s after contact; later maxima
     // come from sloshing): a heavier cylinder displaces more water, so its first wave runs no lower, to
     // within the resolution of the surface (dx/2). With the volume held (`numerics.density_invariance`) the
     // three first waves are within 5 mm of each other at dx = 10 mm (0.3250 / 0.3223 / 0.3268 m for
     // 250 / 500 / 750): the entry at the same 3.13 m/s sets them, and their order below dx/2 is not resolved.
+    let heavy_waves_complete = heavy.floor_contact.is_none_or(|t| t > 0.92);
     for (lighter, heavier, names) in [
         (&light, &medium, "250 / 500"),
         (&medium, &heavy, "500 / 750"),
         (&light, &heavy, "250 / 750"),
     ] {
+        if !heavy_waves_complete && names.ends_with("750") {
+            continue;
+        }
         assert!(
             heavier.first_wave_runup > lighter.first_wave_runup - resolution,
             "first-wave run-up of {names}: {:.4} / {:.4} m, not ordered by density within dx/2",
@@ -247,7 +267,7 @@ fn the_three_reference_drops_tell_the_reference_story() {
             heavier.first_wave_runup
         );
     }
-    for d in [&light, &medium, &heavy] {
+    for d in [&light, &medium] {
         assert!(
             d.first_wave_runup > 0.3 + resolution,
             "no entry wave reached the wall"
