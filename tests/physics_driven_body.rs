@@ -91,7 +91,8 @@ fn check(overrides: &[&str], axis: usize, label: &str) {
             k + 1
         );
         // Potential flow (scripts/potential_flow_added_mass.py): 0.935 along x and 1.003 along y with the
-        // linearised free surface at 3 Hz in this basin; dx = 20 mm resolves r by 2.75 spacings only.
+        // linearised free surface at 3 Hz in this basin (dx = 20 mm, 2.75 spacings per radius, was too coarse
+        // to hold these bounds).
         assert!(
             (0.75..1.2).contains(&ca),
             "{label}, period {}: Ca = {ca}",
@@ -103,12 +104,14 @@ fn check(overrides: &[&str], axis: usize, label: &str) {
             k + 1
         );
     }
-    // The fluid never holds more energy than the body gave it, beyond the start's settling.
+    // The fluid holds no more energy than the body gave it, beyond the settling of the band around the
+    // body where the density source is left out (about 1.5 J/m at dx = 10 mm within 0.6 s; the seed's
+    // surface-pair repulsion and γ = 0 gave 6 J/m more by the fourth period, docs/validation.md).
     let e0 = samples[0].energy;
     for s in &samples {
         let excess = s.energy - e0 - s.body_work;
         assert!(
-            excess < 0.5,
+            excess < 2.0,
             "{label}: at t = {:.3} s the fluid gained {excess:.3} J/m more than the body's work",
             s.t
         );
@@ -117,13 +120,13 @@ fn check(overrides: &[&str], axis: usize, label: &str) {
 
 #[test]
 fn a_cylinder_driven_horizontally_feels_added_mass_and_gives_the_fluid_no_spurious_energy() {
-    check(&["numerics.dx=0.02"], 0, "horizontal");
+    check(&["numerics.dx=0.01"], 0, "horizontal");
 }
 
 #[test]
 fn a_cylinder_driven_vertically_feels_added_mass_and_gives_the_fluid_no_spurious_energy() {
     check(
-        &["numerics.dx=0.02", "body.oscillation_amplitude=[0.0, 0.01]"],
+        &["numerics.dx=0.01", "body.oscillation_amplitude=[0.0, 0.01]"],
         1,
         "vertical",
     );
