@@ -81,7 +81,9 @@ def main():
                 f"{max(still['series']['max_speed']) / math.sqrt(G * DEPTH):.2e}", ""]
 
     rows = []
-    for name, gamma in [("sloshing_dx10", "0"), ("sloshing_gamma_dx10", "0.02")]:
+    # The default scheme (γ = 0.02 since the density-invariant source became the default) and the seed's
+    # recipe (surface-pair repulsion, γ = 0) beside it.
+    for name, gamma in [("sloshing_dx10", "0.02 (default)"), ("sloshing_seed_dx10", "0, seed's recipe")]:
         slosh = load(name)
         if not (slosh and "potential_energy" in slosh["series"]):
             continue
@@ -188,7 +190,7 @@ def main():
 
     for prefix, title, plots in [
             ("settle", "", True),
-            ("settle_gamma", " with `numerics.density_invariance` = 0.02 (the volume held)", False)]:
+            ("settle_seed", " with the seed's recipe (surface-pair repulsion, γ = 0)", False)]:
         rows = []
         for rho, exact in [(250, 448.5), (500, 455.5), (750, 462.7)]:
             run = load(f"{prefix}_rho{rho}_dx10")

@@ -25,7 +25,7 @@ run() { # name scene overrides...
 
 run still_tank_dx10 scenes/still_tank.toml --set numerics.dx=0.01
 run sloshing_dx10 scenes/sloshing.toml --set numerics.dx=0.01
-run sloshing_gamma_dx10 scenes/sloshing.toml --set numerics.dx=0.01 --set numerics.density_invariance=0.02
+run sloshing_seed_dx10 scenes/sloshing.toml --set numerics.dx=0.01 --set numerics.density_invariance=0 --set 'free_surface.repulsion_pairs="surface"' 
 run dam_break_dx5 scenes/dam_break.toml --set numerics.dx=0.005
 run dam_break_dx2.5 scenes/dam_break.toml --set numerics.dx=0.0025
 for dx in 10 5 2.5; do
@@ -37,5 +37,5 @@ for rho in 250 500 750; do
     run "seed_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01
     run "seed_rho${rho}_dx5" scenes/seed_rho$rho.toml --set numerics.dx=0.005
     run "settle_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01 --set run.t_end=3.0 --set run.output_interval=0.01 "--set" "run.picture_times=[]"
-    run "settle_gamma_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01 --set run.t_end=3.0 --set run.output_interval=0.01 "--set" "run.picture_times=[]" --set numerics.density_invariance=0.02
+    run "settle_seed_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01 --set run.t_end=3.0 --set run.output_interval=0.01 "--set" "run.picture_times=[]" --set numerics.density_invariance=0 --set 'free_surface.repulsion_pairs="surface"' 
 done

@@ -12,10 +12,10 @@ use crate::step::context::numerical_viscosity;
 use crate::step::correction::{correct_velocities, move_particles, Correction};
 use crate::step::divergence::velocity_divergence;
 use crate::step::energy_budget::{BudgetProbe, EnergyBudget, MovingPass};
-use crate::step::free_surface::detect_free_surface;
-use crate::step::neighbours::find_neighbours;
-use crate::step::prediction::{predict_velocities, repulsion_accelerations, Repulsion};
-use crate::step::pressure::{solve_pressure, PressureInputs, PreviousStep};
+use crate::step::free_surface::{detect_free_surface, SurfaceDetection};
+use crate::step::neighbours::{find_neighbours, Neighbours};
+use crate::step::prediction::{predict_velocities, repulsion_accelerations, Prediction, Repulsion};
+use crate::step::pressure::{solve_pressure, PressureInputs, PressureOutcome, PreviousStep};
 use crate::step::safety::apply_safety_net;
 use crate::step::shifting::shift_particles;
 use crate::step::{Pass, PassTimings, StepContext};
@@ -482,7 +482,7 @@ impl Simulation {
             dt,
             self.state.time,
         );
-        let (numerics, width) = (ctx.numerics, self.scene.basin.width);
+        let width = self.scene.basin.width;
         let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx);
         let estimate_added_mass = self.estimate_added_mass_now;
         let (timings, st) = (&mut self.timings, &mut self.state);
@@ -529,50 +529,14 @@ impl Simulation {
             measure_pairwise: self.scene.probes.pairwise_force,
         };
         let outcome = solve_pressure(&ctx, &inputs, timings)?;
-        // 6. Correction u = u* − Δt ∇p/ρ₀, and the move x += Δt u.
-        let corrected = timings.time(Pass::Correction, || {
-            let (u_star, u) = (&prediction.velocity, &p.velocity[..nf]);
-            correct_velocities(&ctx, &nl.fluid, &outcome.pressure, u_star, u)
-        });
-        probe.correction(&prediction.velocity, &corrected.velocity);
-        let particles = &mut st.particles;
-        particles.velocity[..nf].copy_from_slice(&corrected.velocity);
-        probe.moving(MovingPass::Motion, particles, nf, |p| {
-            move_particles(&mut p.position[..nf], &corrected.velocity, dt)
-        });
-        particles.pressure = outcome.pressure;
-        // 7. The body moves with its acceleration and carries its particles.
-        if let (Some(b), Some(body)) = (st.body.as_mut(), outcome.body) {
-            let velocity_before = b.velocity;
-            timings.time(Pass::Body, || {
-                move_body(b, particles, &body, ctx.time, dt, width)
-            })?;
-            probe.body_work(body.load.total(), velocity_before, b.velocity);
-            if let Some([rx, ry]) = body.responses {
-                (st.response_x, st.response_y) = (rx, ry);
-            }
-            st.body_load = body.load;
-        }
-        // 8. Shifting, which keeps the particles evenly spread.
-        if numerics.shifting && numerics.shifting_coefficient > 0.0 {
-            probe.moving(MovingPass::Shifting, particles, nf, |p| {
-                let near = &surface.near_surface;
-                timings.time(Pass::Shifting, || {
-                    shift_particles(&ctx, &nl.fluid, &mut p.position, &p.velocity, near)
-                })
-            });
-        }
-        // 9. The safety net: particles back inside the walls and outside the body.
-        let body = st.body.as_ref();
-        st.particles_reflected += probe.moving(MovingPass::Safety, particles, nf, |p| {
-            let (x, u) = (&mut p.position[..nf], &mut p.velocity[..nf]);
-            timings.time(Pass::Safety, || {
-                apply_safety_net(body, x, u, width, ctx.dx, ctx.time + dt)
-            })
-        })?;
-        st.energy_budget = probe.budget();
-        st.record_step(dt, surface.free_surface, corrected, outcome.iterations);
-        Ok(())
+        // 6–9. Correction, move, body, shifting, safety net.
+        let fluid = FluidPasses {
+            neighbours: nl,
+            surface,
+            prediction,
+            outcome,
+        };
+        move_passes(st, timings, &ctx, fluid, probe, width)
     }
 
     /// Wall time spent in each pass since the simulation was made (or the timings cleared).
@@ -616,6 +580,78 @@ impl Simulation {
     pub fn kernels(&self) -> &KernelPair {
         &self.kernels
     }
+}
+
+/// What passes 1–5 of a step produce for passes 6–9.
+struct FluidPasses {
+    neighbours: Neighbours,
+    surface: SurfaceDetection,
+    prediction: Prediction,
+    outcome: PressureOutcome,
+}
+
+/// Passes 6–9 of a step: the correction u = u* − Δt ∇p/ρ₀ and the move x += Δt u, the body, shifting and
+/// the safety net; then the state records the step.
+fn move_passes(
+    st: &mut SimulationState,
+    timings: &mut PassTimings,
+    ctx: &StepContext,
+    fluid: FluidPasses,
+    mut probe: BudgetProbe,
+    width: f64,
+) -> Result<(), SimulationError> {
+    let FluidPasses {
+        neighbours: nl,
+        surface,
+        prediction,
+        outcome,
+    } = fluid;
+    let (nf, dt, numerics) = (st.particles.fluid_count, ctx.dt, ctx.numerics);
+    let p = &st.particles;
+    // 6. Correction u = u* − Δt ∇p/ρ₀, and the move x += Δt u.
+    let corrected = timings.time(Pass::Correction, || {
+        let (u_star, u) = (&prediction.velocity, &p.velocity[..nf]);
+        correct_velocities(ctx, &nl.fluid, &outcome.pressure, u_star, u)
+    });
+    probe.correction(&prediction.velocity, &corrected.velocity);
+    let particles = &mut st.particles;
+    particles.velocity[..nf].copy_from_slice(&corrected.velocity);
+    probe.moving(MovingPass::Motion, particles, nf, |p| {
+        move_particles(&mut p.position[..nf], &corrected.velocity, dt)
+    });
+    particles.pressure = outcome.pressure;
+    // 7. The body moves with its acceleration and carries its particles.
+    if let (Some(b), Some(body)) = (st.body.as_mut(), outcome.body) {
+        let velocity_before = b.velocity;
+        timings.time(Pass::Body, || {
+            move_body(b, particles, &body, ctx.time, dt, width)
+        })?;
+        probe.body_work(body.load.total(), velocity_before, b.velocity);
+        if let Some([rx, ry]) = body.responses {
+            (st.response_x, st.response_y) = (rx, ry);
+        }
+        st.body_load = body.load;
+    }
+    // 8. Shifting, which keeps the particles evenly spread.
+    if numerics.shifting && numerics.shifting_coefficient > 0.0 {
+        probe.moving(MovingPass::Shifting, particles, nf, |p| {
+            let near = &surface.near_surface;
+            timings.time(Pass::Shifting, || {
+                shift_particles(ctx, &nl.fluid, &mut p.position, &p.velocity, near)
+            })
+        });
+    }
+    // 9. The safety net: particles back inside the walls and outside the body.
+    let body = st.body.as_ref();
+    st.particles_reflected += probe.moving(MovingPass::Safety, particles, nf, |p| {
+        let (x, u) = (&mut p.position[..nf], &mut p.velocity[..nf]);
+        timings.time(Pass::Safety, || {
+            apply_safety_net(body, x, u, width, ctx.dx, ctx.time + dt)
+        })
+    })?;
+    st.energy_budget = probe.budget();
+    st.record_step(dt, surface.free_surface, corrected, outcome.iterations);
+    Ok(())
 }
 
 /// The spacing the lattice uses: `dx` itself when the basin width is a whole number of spacings (to
