@@ -483,7 +483,10 @@ impl Simulation {
             self.state.time,
         );
         let width = self.scene.basin.width;
-        let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx);
+        let repulsion = Repulsion {
+            body_start: self.state.particles.body_start,
+            ..Repulsion::new(&self.scene.free_surface, ctx.dx)
+        };
         let estimate_added_mass = self.estimate_added_mass_now;
         let (timings, st) = (&mut self.timings, &mut self.state);
         let p = &st.particles;

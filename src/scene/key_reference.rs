@@ -195,7 +195,9 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "",
         "the pairs the repulsion acts on: `surface` (pairs with a free-surface particle, the seed's recipe; \
          a close pair whose particle becomes a surface particle releases ½K(r₀ − r)² no work stored) or \
-         `all` (every pair closer than r₀: a potential that never switches on or off)",
+         `all` (every pair of fluid and wall particles closer than r₀: a potential that never switches on \
+         or off; pairs with a body particle act only with a surface particle, as in `surface`, so the \
+         water of an impact is not pushed onto the body as a contact force)",
     ),
     key("run.t_end", "s", "end time"),
     key(

@@ -238,9 +238,12 @@ pub enum RepulsionPairs {
     /// a driven cylinder (scenes/driven_cylinder.toml, dx 10 mm) it did +47.7 J/m of work on the water in
     /// 10 periods against the body's +1.2 J/m, and the force turned to noise from the third period.
     Surface,
-    /// Every pair closer than r₀ (the default): a potential that never switches, so what it releases it
-    /// stored. In a healthy lattice no pair is that close, so it acts only where particles cluster; the
-    /// same driven cylinder's repulsion work stays within ±0.03 J/m.
+    /// Every pair of fluid and wall particles closer than r₀ (the default): a potential that never
+    /// switches, so what it releases it stored. In a healthy lattice no pair is that close, so it acts only
+    /// where particles cluster; the same driven cylinder's repulsion work stays within ±0.03 J/m. Pairs
+    /// with a body particle keep the seed's rule (only with a surface particle): on every close pair the
+    /// repulsion pressed the water of a forced entry against the body as a contact force (3 m/s, dx 18 mm:
+    /// slamming coefficient 1.77× Campbell & Weynberg's at s/D = 0.3, against 1.04× with this rule).
     #[default]
     All,
 }

@@ -20,6 +20,9 @@ pub struct Repulsion {
     pub damping_boundary: f64,
     /// It acts on every close pair, not only on pairs with a free-surface particle.
     pub all_pairs: bool,
+    /// Index of the first body particle: pairs with a body particle act only with a free-surface
+    /// particle in them, whatever `all_pairs` says.
+    pub body_start: usize,
 }
 
 impl Repulsion {
@@ -32,6 +35,7 @@ impl Repulsion {
             damping_fluid: zeta * (2.0 * k).sqrt(),
             damping_boundary: zeta * 2.0 * k.sqrt(),
             all_pairs: settings.repulsion_pairs == RepulsionPairs::All,
+            body_start: usize::MAX,
         }
     }
 
@@ -53,7 +57,7 @@ impl Repulsion {
         let j = nb.j as usize;
         let nf = free_surface.len();
         let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
-        if !(self.is_on() && (surface_pair || self.all_pairs)) {
+        if !(self.is_on() && (surface_pair || (self.all_pairs && j < self.body_start))) {
             return None;
         }
         let r = nb.r_ij.norm();
