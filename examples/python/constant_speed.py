@@ -123,11 +123,12 @@ def main(argv=None):
     ap.add_argument("--step", type=float, default=0.0005, help="communication step, s (default 0.0005)")
     ap.add_argument("--ramp", type=float, default=0.02, help="exit: time to reach the exit speed, s (0.02)")
     ap.add_argument("--no-exit", action="store_true")
+    ap.add_argument("--no-entry", action="store_true")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--fmu")
     ap.add_argument("--out", type=Path)
     args = ap.parse_args(argv)
-    speeds = args.speed or [3.0]
+    speeds = [] if args.no_entry else (args.speed or [3.0])
     fmu = fmu_file(args.fmu)
     out = args.out or ROOT / "out" / "examples" / f"constant_speed_dx{args.dx:g}"
     out.mkdir(parents=True, exist_ok=True)

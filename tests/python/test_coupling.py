@@ -114,19 +114,27 @@ def test_controller_example_lowers_the_cylinder_to_the_target_depth(fmu_path, tm
 
 def test_constant_speed_example_entry_and_exit(fmu_path, tmp_path):
     run_example([str(ROOT / "examples/python/constant_speed.py"), "--dx", str(DX), "--speed", "3",
-                 "--exit-speed", "1.5", "--step", "0.001"], tmp_path, fmu_path)
+                 "--no-exit", "--step", "0.001"], tmp_path, fmu_path)
     summary = json.loads((tmp_path / "summary.json").read_text())
     entry = summary["entry"][0]
     assert entry["stop"] == "completed"
     for q in ("0.2", "0.3"):  # measured 1.25 and 1.05 against 1.18 and 0.93 at dx = 0.018 m
         ratio = entry[f"cs_at_s/D={q}"] / entry[f"cs_campbell_weynberg_at_s/D={q}"]
         assert 0.5 < ratio < 1.5, (q, entry)
+    # The exit at dx = 0.01 m: at 0.018 m (r/dx = 3) the water closing the wake under the rising body
+    # meets the repulsion between close fluid pairs (the default `free_surface.repulsion_pairs = "all"`)
+    # and the mean force while submerged is −200 N/m (drag coefficient about 2.6; +17.7 N/m with the seed's
+    # surface-pair repulsion). At 0.01 m the default gives −18 N/m (plunge run, impulsive start, Cd ≈ 1.0).
+    exit_dir = tmp_path / "exit"
+    run_example([str(ROOT / "examples/python/constant_speed.py"), "--dx", "0.01", "--no-entry",
+                 "--exit-speed", "1.5", "--step", "0.001"], exit_dir, fmu_path)
+    summary = json.loads((exit_dir / "summary.json").read_text())
     exit_ = summary["exit"]
     assert exit_["stop"] == "completed"
     buoyancy = 1000 * 9.81 * math.pi * 0.055**2
-    # Pulled up at 1.5 m/s, drag opposes the motion: below buoyancy while submerged (17.7 N/m measured).
+    # Pulled up at 1.5 m/s, drag opposes the motion: below buoyancy while submerged.
     assert -buoyancy < exit_["force_mean_while_submerged"] < buoyancy, exit_
-    cols = read_csv(tmp_path / "exit_V1.5.csv")
+    cols = read_csv(exit_dir / "exit_V1.5.csv")
     assert cols["buoyancy_quasi_static"][0] == pytest.approx(buoyancy)
     assert cols["buoyancy_quasi_static"][-1] == 0.0
     assert (tmp_path / "constant_speed.png").stat().st_size > 10_000
