@@ -41,6 +41,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from report_sections import replace_section  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "out" / "benchmarks"
 SPACINGS_MM = [10.0, 7.5, 5.0, 3.5, 2.5]
@@ -167,6 +170,7 @@ def main():
         subprocess.run(["cargo", "build", "--release", "-p", "plunge-cli"], cwd=ROOT, check=True)
     if args.pass_cost_only:
         replace_section(args.report, PASS_COST_TITLE, pass_cost_section(fresh=True))
+        print(f"wrote {args.report}")
         return 0
     digest = binary_digest(args.plunge)
     spacings = [float(d) for d in args.dx.split(",")]
@@ -298,19 +302,6 @@ def pass_cost_section(fresh):
             f"and no repulsion: the prediction is g Δt alone; no shifting). The reference drop is measured from "
             f"t = 0.40 s, with the cylinder in the water; its body load includes the two added-mass response "
             f"solves of every fourth step.", "", *body[1:], ""]
-
-
-def replace_section(report, title, lines):
-    """Replaces the section headed `title` of the report (up to the next `## `), or appends it."""
-    text = report.read_text().split("\n") if report.is_file() else []
-    if title in text:
-        start = text.index(title)
-        end = next((k for k in range(start + 1, len(text)) if text[k].startswith("## ")), len(text))
-        text[start:end] = lines
-    else:
-        text += [""] + lines
-    report.write_text("\n".join(text).rstrip("\n") + "\n")
-    print(f"wrote {report}")
 
 
 def made_by(rec, digest):

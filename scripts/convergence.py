@@ -22,6 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from report_sections import replace_section  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "out" / "convergence"
 REPORT = ROOT / "docs" / "validation.md"
@@ -200,17 +203,6 @@ def budget_lines(rows):
         lines.append(f"{r['case']} | {r['scheme']} | " + " | ".join(f"{r['work'].get(k, math.nan):+.2f}" for k in keys)
                      + f" | {r['change']:+.2f} | " + (f"{r['max_total']:+.3f}" if r["free"] else "–"))
     return lines + [""]
-
-
-def replace_section(report, title, lines):
-    text = report.read_text().split("\n") if report.is_file() else []
-    if title in text:
-        start = text.index(title)
-        end = next((k for k in range(start + 1, len(text)) if text[k].startswith("## ")), len(text))
-        text[start:end] = lines
-    else:
-        text += [""] + lines
-    report.write_text("\n".join(text).rstrip("\n") + "\n")
 
 
 def main():
