@@ -35,17 +35,6 @@ pub struct EnergyBudget {
 }
 
 impl EnergyBudget {
-    /// The change of the fluid's energy the passes account for (everything but `body_work`).
-    pub fn fluid_change(&self) -> f64 {
-        self.gravity
-            + self.viscosity
-            + self.repulsion
-            + self.pressure
-            + self.motion
-            + self.shifting
-            + self.safety
-    }
-
     /// The columns of the budget in timeseries.csv, and their values.
     pub fn columns(&self) -> [(&'static str, f64); 8] {
         [
@@ -114,10 +103,6 @@ impl BudgetProbe {
             gravity,
             dt,
         }
-    }
-
-    pub fn is_on(&self) -> bool {
-        self.on
     }
 
     /// The prediction uⁿ → u* of the fluid particles; `repulsion` gives the repulsion's accelerations.
