@@ -483,14 +483,12 @@ impl Simulation {
             self.state.time,
         );
         let width = self.scene.basin.width;
-        let repulsion = Repulsion {
-            body_start: self.state.particles.body_start,
-            ..Repulsion::new(&self.scene.free_surface, ctx.dx)
-        };
+        let body_start = self.state.particles.body_start;
+        let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx, body_start);
         let estimate_added_mass = self.estimate_added_mass_now;
         let (timings, st) = (&mut self.timings, &mut self.state);
         let p = &st.particles;
-        let (nf, body_start) = (p.fluid_count, p.body_start);
+        let nf = p.fluid_count;
         let positions = p.position.clone();
         let previous = st.previous_step();
         let mass = ctx.rest_density * ctx.volume;

@@ -139,6 +139,7 @@ fn viscous_term(
             ..FreeSurface::default()
         },
         DX,
+        n,
     );
     let prediction = predict_velocities(&ctx, &nl.fluid, &u, &vec![false; n], &off, n);
     let margin = kernels.search_radius() + 1e-9;

@@ -48,7 +48,7 @@ pub fn detect_free_surface(
     let self_weight = ctx.kernels.smoothing.value(0.0);
     let (volume, rest_density) = (ctx.volume, ctx.rest_density);
     let with_density = ctx.numerics.density_invariance > 0.0;
-    let (density, divergence_r): (Vec<f64>, Vec<f64>) = (0..fluid_count)
+    let (density, divergence_r): (Vec<Option<f64>>, Vec<f64>) = (0..fluid_count)
         .into_par_iter()
         .map(|i| {
             let mut sum_w = self_weight;
@@ -59,13 +59,9 @@ pub fn detect_free_surface(
                 div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
                 near_body |= nb.j as usize >= body_start;
             }
-            // Where the support holds a body particle, the density is taken as ρ₀ (the value is marked
-            // negative here and set below, with the surface band).
-            let rho = if near_body {
-                -1.0
-            } else {
-                rest_density * sum_w / lattice_sum
-            };
+            // Where the support holds a body particle there is no density to measure (ρ₀ is set below,
+            // with the surface band).
+            let rho = (!near_body).then(|| rest_density * sum_w / lattice_sum);
             (rho, div_r)
         })
         .unzip();
@@ -97,13 +93,13 @@ pub fn detect_free_surface(
 }
 
 /// Sets ρ₀ as the density of every fluid particle with a free-surface particle (or itself one) in its
-/// support, and of those marked negative (a body particle in reach). Everywhere there the kernel support
+/// support, and of those with no measured density (a body particle in reach). Everywhere there the kernel support
 /// is cut or biased, and the density-invariant source would squeeze the particles together: at the top of
 /// the still tank the third row below the surface (∇·r ≈ 1.9, over the near-surface threshold) has a cut
 /// support, and measuring its density drove single particles to 0.25 m/s within 0.15 s (dx 10 mm).
 fn surface_band_at_rest_density(
     neighbours: &NeighbourLists,
-    density: Vec<f64>,
+    density: Vec<Option<f64>>,
     free_surface: &[bool],
     rest_density: f64,
 ) -> Vec<f64> {
@@ -116,10 +112,9 @@ fn surface_band_at_rest_density(
                     .of(i)
                     .iter()
                     .any(|nb| (nb.j as usize) < nf && free_surface[nb.j as usize]);
-            if in_band || density[i] < 0.0 {
-                rest_density
-            } else {
-                density[i]
+            match density[i] {
+                Some(rho) if !in_band => rho,
+                _ => rest_density,
             }
         })
         .collect()

@@ -20,13 +20,13 @@ pub struct Repulsion {
     pub damping_boundary: f64,
     /// It acts on every close pair, not only on pairs with a free-surface particle.
     pub all_pairs: bool,
-    /// Index of the first body particle: pairs with a body particle act only with a free-surface
-    /// particle in them, whatever `all_pairs` says.
+    /// Index of the first body particle (the particle count without a body): pairs with a body
+    /// particle act only with a free-surface particle in them, whatever `all_pairs` says.
     pub body_start: usize,
 }
 
 impl Repulsion {
-    pub fn new(settings: &FreeSurface, dx: f64) -> Self {
+    pub fn new(settings: &FreeSurface, dx: f64, body_start: usize) -> Self {
         let k = settings.repulsion_stiffness;
         let zeta = settings.repulsion_damping;
         Self {
@@ -35,7 +35,7 @@ impl Repulsion {
             damping_fluid: zeta * (2.0 * k).sqrt(),
             damping_boundary: zeta * 2.0 * k.sqrt(),
             all_pairs: settings.repulsion_pairs == RepulsionPairs::All,
-            body_start: usize::MAX,
+            body_start,
         }
     }
 
