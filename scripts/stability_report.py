@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Regenerates docs/stability.md: the stability envelope of coupling an external rigid body with the
-plunge FMU (examples/python/plunge_coupling.py), one table row per case.
+plunge FMU (the package's python/plunge/coupling.py), one table row per case.
 
     .venv/bin/python scripts/stability_report.py            # every case (about 1.5 h on the shared 2 cores)
     .venv/bin/python scripts/stability_report.py --jobs 2   # two cases at a time (1 solver thread each)
@@ -33,9 +33,9 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "examples" / "python"))
-from plunge_coupling import (  # noqa: E402
-    FreeFallCase, compare_penetration, energy_drift, fmu_file, monolithic_run, read_csv, run_free_fall, write_csv,
+sys.path.insert(0, str(ROOT / "python"))
+from plunge import (  # noqa: E402
+    FreeFallCase, compare_penetration, energy_drift, fmu_path, monolithic_run, read_csv, run_free_fall, write_csv,
 )
 
 OUT = ROOT / "out" / "stability"
@@ -254,7 +254,7 @@ def report(records, meta):
             "kept for the groups this run did not redo (`--keep-earlier`); rerun them with `--only GROUP`."
             if meta.get("earlier") else ""), "",
          "An external rigid cylinder (r = 0.055 m, 2 translational degrees of freedom, gravity and the FMU's "
-         "force) is coupled with the plunge FMU by `examples/python/plunge_coupling.py`:", "",
+         "force) is coupled with the plunge FMU by `python/plunge/coupling.py` (the package `plunge`):", "",
          "- **explicit**: a_n = F_{n−1}/m + g (the force of the last communication step);",
          "- **added-mass**: (m + m_a) a_n = F_{n−1} + m_a a_{n−1} + m g, m_a = the FMU's `added_mass` "
          "(heave M_yy, used for both axes), taken as 1.5 × its largest value over the last 10 steps (an "
@@ -402,9 +402,10 @@ def main():
     ap.add_argument("--fmu-label", default="", help="what the FMU is (commit, changes), printed in the report")
     args = ap.parse_args()
 
-    fmu = fmu_file(args.fmu)
+    fmu = fmu_path(args.fmu)
     # Results are valid for these FMU bytes and this coupling code.
-    digest = hashlib.sha256(fmu.read_bytes() + (ROOT / "examples" / "python" / "plunge_coupling.py").read_bytes()).hexdigest()
+    coupling_code = b"".join((ROOT / "python" / "plunge" / f).read_bytes() for f in ("coupling.py", "fluid.py", "rigid_body.py"))
+    digest = hashlib.sha256(fmu.read_bytes() + coupling_code).hexdigest()
     all_cases = cases()
     if args.list:
         for c in all_cases:

@@ -23,13 +23,13 @@ import argparse
 import json
 import math
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plunge_coupling import ROOT, WATER_DENSITY, GRAVITY, FMUError, PlungeFMU, fmu_file, pyplot, write_csv  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))  # the package from the checkout (or an installed wheel)
+from plunge import GRAVITY, WATER_DENSITY, fmu_path, forced_motion, pyplot, write_csv  # noqa: E402
 
 RADIUS, DEPTH = 0.055, 0.3
 D = 2 * RADIUS
@@ -54,34 +54,11 @@ def submerged_area(centre_y, radius=RADIUS, level=DEPTH):
     return radius**2 * math.acos(d / radius) - d * math.sqrt(radius**2 - d * d)
 
 
-def run(fmu_path, dx, h, threads, trajectory, t_end, start):
-    """Drives the FMU along trajectory(t) -> (y, vy, ay) over [0, t_end]; returns the columns."""
-    fmu = PlungeFMU(fmu_path, name="constant speed")
-    rows = {k: [] for k in ["t", "y", "vy", *[o.replace(".", "_") for o in OUTPUTS]]}
-    stop = "completed"
-    started = time.perf_counter()
-    try:
-        y, vy, ay = trajectory(0.0)
-        fmu.initialize({"numerics.dx": dx, "numerics.threads": threads},
-                       {"body.x": 0.5, "body.y": y, "body.vx": 0.0, "body.vy": vy})
-        for n in range(round(t_end / h)):
-            t = n * h
-            y, vy, ay = trajectory(t)
-            fmu.set({"body.x": 0.5, "body.y": y, "body.vx": 0.0, "body.vy": vy, "body.ax": 0.0, "body.ay": ay})
-            fmu.do_step(h)
-            values = fmu.get(*OUTPUTS)
-            y_end, vy_end, _ = trajectory((n + 1) * h)
-            rows["t"].append((n + 1) * h)
-            rows["y"].append(y_end)
-            rows["vy"].append(vy_end)
-            for name, value in zip(OUTPUTS, values):
-                rows[name.replace(".", "_")].append(value)
-    except FMUError as e:
-        stop = f"FMU error at t = {fmu.t:.4f} s: {e}"
-    finally:
-        fmu.close()
-    columns = {k: np.array(v) for k, v in rows.items()}
-    return columns, stop, time.perf_counter() - started
+def run(fmu_path, dx, h, threads, trajectory, t_end):
+    """Drives the FMU along trajectory(t) -> (y, vy, ay) over [0, t_end]; returns the columns, the stop
+    reason and the wall time (plunge.forced_motion)."""
+    result = forced_motion(trajectory, t_end, dx, h, threads=threads, fmu=fmu_path, outputs=OUTPUTS)
+    return result.columns, result.stop_reason, result.wall_time
 
 
 def entry(fmu_path, speed, dx, h, threads, gap=0.002, depth_over_d=1.0):
@@ -91,7 +68,7 @@ def entry(fmu_path, speed, dx, h, threads, gap=0.002, depth_over_d=1.0):
         return y0 - speed * t, -speed, 0.0
 
     t_end = (gap + depth_over_d * D) / speed
-    cols, stop, wall = run(fmu_path, dx, h, threads, trajectory, t_end, y0)
+    cols, stop, wall = run(fmu_path, dx, h, threads, trajectory, t_end)
     s = cols["penetration"]
     cols["s_over_d"] = s / D
     cols["cs"] = cols["force_mean_y"] / (0.5 * WATER_DENSITY * speed**2 * D)
@@ -110,7 +87,7 @@ def water_exit(fmu_path, speed, dx, h, threads, start_depth=0.15, ramp=0.02, cle
 
     distance = (DEPTH + RADIUS + clear) - y0
     t_end = ramp + (distance - 0.5 * a * ramp**2) / speed
-    cols, stop, wall = run(fmu_path, dx, h, threads, trajectory, t_end, y0)
+    cols, stop, wall = run(fmu_path, dx, h, threads, trajectory, t_end)
     cols["buoyancy_quasi_static"] = np.array([WATER_DENSITY * GRAVITY * submerged_area(y) for y in cols["y"]])
     return cols, stop, wall
 
@@ -129,7 +106,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path)
     args = ap.parse_args(argv)
     speeds = [] if args.no_entry else (args.speed or [3.0])
-    fmu = fmu_file(args.fmu)
+    fmu = fmu_path(args.fmu)
     out = args.out or ROOT / "out" / "examples" / f"constant_speed_dx{args.dx:g}"
     out.mkdir(parents=True, exist_ok=True)
     summary = {"dx": args.dx, "step": args.step, "entry": [], "exit": None}

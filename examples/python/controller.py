@@ -24,8 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plunge_coupling import GRAVITY, ROOT, SCHEMES, FreeFallCase, energy_drift, fmu_file, pyplot, run_free_fall, write_csv  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))  # the package from the checkout (or an installed wheel)
+from plunge import GRAVITY, SCHEMES, FreeFallCase, energy_drift, fmu_path, pyplot, run_free_fall, write_csv  # noqa: E402
 
 RADIUS, SURFACE = 0.055, 0.3
 
@@ -100,7 +101,7 @@ def main(argv=None):
 
     print(f"PID lowering to {args.depth:g} m under the surface at x = {args.x:g} m, dx = {args.dx:g} m, "
           f"h = {args.step:g} s, scheme {args.scheme}; Kp = {kp:.0f} N/m², Ki = {ki:.0f} N/(m² s), Kd = {kd:.0f} N s/m²")
-    result = run_free_fall(case, fmu_file(args.fmu), progress=progress, external=pid)
+    result = run_free_fall(case, fmu_path(args.fmu), progress=progress, external=pid)
     print()
     cols = dict(result.columns)
     cols["y_reference"] = np.array([reference(t)[0] for t in cols["t"]])

@@ -3,7 +3,7 @@
 
 The body (2 translational degrees of freedom, gravity, the FMU's force) is released from rest with its
 centre at (0.5, 0.855) m, so it reaches the water at about 3.13 m/s after 0.319 s, as in the reference
-problem. Three coupling schemes (see plunge_coupling.py): explicit, added-mass, implicit. The run is
+problem. Three coupling schemes (the package `plunge`, python/plunge/coupling.py): explicit, added-mass, implicit. The run is
 compared with the solver's own monolithic free-fall (`plunge run scenes/seed_rho500.toml` with the same
 density and dx), penetration against time from release.
 
@@ -21,10 +21,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plunge_coupling import (  # noqa: E402
-    ROOT, SCHEMES, FreeFallCase, compare_penetration, energy_drift, fmu_file, monolithic_run, pyplot,
-    run_free_fall, write_csv,
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))  # the package from the checkout (or an installed wheel)
+from plunge import (  # noqa: E402
+    SCHEMES, FreeFallCase, compare_penetration, energy_drift, fmu_path, monolithic_run, pyplot, run_free_fall,
+    write_csv,
 )
 
 CONTACT_TIME = 0.319  # s from release: the bottom falls 0.5 m in free fall
@@ -58,7 +59,7 @@ def main(argv=None):
 
     print(f"free fall, scheme {args.scheme}, density {args.density:g} kg/m³ (ratio {args.density / 1000:g}), "
           f"dx = {args.dx:g} m, h = {args.step:g} s, t_end = {args.t_end:g} s")
-    result = run_free_fall(case, fmu_file(args.fmu), progress=progress)
+    result = run_free_fall(case, fmu_path(args.fmu), progress=progress)
     print()
     write_csv(out / "free_fall.csv", result.columns,
               f"plunge free fall, scheme {args.scheme}, density {args.density:g} kg/m3, dx {args.dx:g} m, "

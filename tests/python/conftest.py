@@ -8,6 +8,7 @@ names an existing .fmu to test instead (then nothing is built).
 import os
 import shutil
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -16,6 +17,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 ROOT = Path(__file__).resolve().parents[2]
+# The package `plunge` from the checkout (python/plunge), as the examples import it.
+sys.path.insert(0, str(ROOT / "python"))
 COARSE_DX = 0.018  # the default cylinder (r = 0.055 m) needs dx <= r / 3
 
 

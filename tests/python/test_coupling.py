@@ -14,8 +14,7 @@ import pytest
 
 from conftest import COARSE_DX, ROOT
 
-sys.path.insert(0, str(ROOT / "examples" / "python"))
-from plunge_coupling import FreeFallCase, compare_penetration, energy_drift, read_csv, run_free_fall  # noqa: E402
+from plunge import FreeFallCase, compare_penetration, energy_drift, read_csv, run_free_fall  # noqa: E402
 
 DX = COARSE_DX  # 0.018 m = r/3, the coarsest spacing the cylinder allows
 PYTHON = sys.executable
@@ -67,7 +66,7 @@ def test_explicit_coupling_of_a_heavy_cylinder_is_stable_and_agrees_with_implici
 def test_coupled_free_fall_from_release_follows_the_monolithic_run(fmu_path, tmp_path):
     """The reference drop from rest at (0.5, 0.855) m, implicit coupling against `plunge run` (free body),
     both at dx = 0.018 m, to 0.06 s after contact: penetration within 3 mm."""
-    from plunge_coupling import monolithic_run
+    from plunge import monolithic_run
 
     case = FreeFallCase(scheme="implicit", density=500.0, dx=DX, t_end=0.38, threads=1)
     coupled = run_free_fall(case, fmu_path)

@@ -9,8 +9,8 @@ import pytest
 
 from conftest import COARSE_DX, ROOT
 
-sys.path.insert(0, str(ROOT / "examples" / "python"))
-from plunge_coupling import FMUError, PlungeFMU  # noqa: E402
+from plunge import FMUError
+from plunge import Fluid as PlungeFMU
 
 H = 0.002
 SPEED = 1.0
@@ -112,9 +112,9 @@ def test_zero_negative_or_undefined_communication_steps_are_refused_with_a_messa
 
 HUGE_STEP = """
 import sys
-sys.path.insert(0, {examples!r})
-from plunge_coupling import FMUError, PlungeFMU
-fmu = PlungeFMU({fmu!r})
+sys.path.insert(0, {package!r})
+from plunge import FMUError, Fluid
+fmu = Fluid({fmu!r})
 fmu.call("setupExperiment", None, 0.0, 0.01)
 fmu.call("enterInitializationMode")
 fmu.set({{"numerics.dx": {dx!r}, "numerics.threads": 1}})
@@ -128,7 +128,7 @@ except FMUError as e:
 
 
 def test_a_huge_communication_step_past_the_stop_time_is_refused_with_a_message(fmu_path):
-    script = HUGE_STEP.format(examples=str(ROOT / "examples" / "python"), fmu=str(fmu_path), dx=COARSE_DX)
+    script = HUGE_STEP.format(package=str(ROOT / "python"), fmu=str(fmu_path), dx=COARSE_DX)
     try:
         run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=5)
     except subprocess.TimeoutExpired:
