@@ -1,5 +1,6 @@
 //! `plunge`: runs a scene standalone (time series, plots, particle snapshots) and packages the FMU.
 
+mod animation;
 mod fmu_package;
 mod fonts;
 mod particle_picture;

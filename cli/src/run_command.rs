@@ -1,5 +1,6 @@
 //! `plunge run`: reads the scene, runs it and writes its outputs.
 
+use crate::animation::Animation;
 use crate::reference_data;
 use crate::reference_metrics::add_reference_metrics;
 use crate::run_loop::{output_times, step_through_outputs, SnapshotsAndPictures};
@@ -32,6 +33,9 @@ pub struct RunArgs {
     /// Extra times (s) at which to render particle pictures, comma-separated.
     #[arg(long, value_delimiter = ',')]
     pub picture_times: Vec<f64>,
+    /// Write no animation.gif (also skipped by --no-plots or `run.frame_interval = 0`).
+    #[arg(long)]
+    pub no_animation: bool,
 }
 
 /// Reads a scene file (or the default) with overrides; the message names the file and the key.
@@ -58,9 +62,14 @@ struct RunSetup {
     plots: bool,
     /// VTK snapshots (unless `--no-snapshots`).
     snapshots: bool,
+    /// animation.gif: with plots, unless `--no-animation` or `run.frame_interval = 0`.
+    animation: bool,
     /// The scene's picture times and those of `--picture-times`, sorted.
     picture_times: Vec<f64>,
 }
+
+/// The animation's file name in the output folder.
+const ANIMATION: &str = "animation.gif";
 
 /// Exit code 2: the scene, its reference data or the output folder could not be used (nothing ran).
 const SETUP_FAILED: u8 = 2;
@@ -98,12 +107,23 @@ pub fn run(args: RunArgs) -> ExitCode {
     } else {
         &[]
     };
+    let pressure_scale = picture_pressure_scale(scene, &sim);
+    let mut failures = Vec::new();
+    let animation = if setup.animation {
+        let frames = output_times(scene.run.t_end, scene.run.frame_interval);
+        Animation::create(&args.out.join(ANIMATION), &sim, frames, pressure_scale)
+            .map_err(|e| failures.push(e))
+            .ok()
+    } else {
+        None
+    };
     let mut outputs = SnapshotsAndPictures::new(
         &args.out,
         setup.snapshots.then_some(snapshot_dir),
         snapshot_every(scene),
         picture_times,
-        picture_pressure_scale(scene, &sim),
+        pressure_scale,
+        animation,
     );
     let times = output_times(scene.run.t_end, scene.run.output_interval);
     let mut series = TimeSeries::new(&sim.observables());
@@ -119,8 +139,18 @@ pub fn run(args: RunArgs) -> ExitCode {
     progress.finish_and_clear();
     let wall_time = started.elapsed().as_secs_f64();
 
-    let summary = summarise(&sim, &setup, &series, wall_time, error.clone());
-    let failures = write_results(&args.out, &series, &outputs.pvd, &summary, &setup);
+    let mut summary = summarise(&sim, &setup, &series, wall_time, error.clone());
+    match outputs.finish_animation() {
+        Ok(frames) => summary.animation_frames = frames,
+        Err(e) => failures.push(e),
+    }
+    failures.extend(write_results(
+        &args.out,
+        &series,
+        &outputs.pvd,
+        &summary,
+        &setup,
+    ));
     report(&sim, &summary, &failures, error.as_deref(), &args.out)
 }
 
@@ -149,6 +179,10 @@ fn read_scene_and_prepare_output_folder(args: &RunArgs) -> Result<RunSetup, Stri
     Ok(RunSetup {
         plots: scene.run.plots && !args.no_plots,
         snapshots: !args.no_snapshots,
+        animation: scene.run.plots
+            && !args.no_plots
+            && !args.no_animation
+            && scene.run.frame_interval > 0.0,
         picture_times,
         reference,
         scene_name: args

@@ -1,6 +1,7 @@
 //! The stepping loop of `plunge run`: a row of the time series per output time, snapshots and pictures
 //! on the way.
 
+use crate::animation::Animation;
 use crate::timeseries::TimeSeries;
 use crate::{particle_picture, vtk_writer};
 use indicatif::ProgressBar;
@@ -32,6 +33,10 @@ pub struct SnapshotsAndPictures<'a> {
     pressure_scale: f64,
     /// (time, file name) of every snapshot written, for particles.pvd.
     pub pvd: Vec<(f64, String)>,
+    /// animation.gif while it is written; `None` without one, or after it failed.
+    animation: Option<Animation>,
+    /// Why animation.gif could not be written, if it could not.
+    animation_error: Option<String>,
 }
 
 impl<'a> SnapshotsAndPictures<'a> {
@@ -42,6 +47,7 @@ impl<'a> SnapshotsAndPictures<'a> {
         snapshot_every: usize,
         picture_times: &'a [f64],
         pressure_scale: f64,
+        animation: Option<Animation>,
     ) -> Self {
         Self {
             out,
@@ -50,7 +56,18 @@ impl<'a> SnapshotsAndPictures<'a> {
             pictures: picture_times.iter().peekable(),
             pressure_scale,
             pvd: Vec::new(),
+            animation,
+            animation_error: None,
         }
+    }
+
+    /// Ends animation.gif: the number of frames written, `Ok(None)` without an animation, or why it
+    /// could not be written.
+    pub fn finish_animation(&mut self) -> Result<Option<usize>, String> {
+        if let Some(e) = self.animation_error.take() {
+            return Err(e);
+        }
+        self.animation.take().map(Animation::finish).transpose()
     }
 
     /// Writes `particles_{index}.vtu` of the present state (a failure is a warning: the run goes on).
@@ -73,8 +90,15 @@ impl<'a> SnapshotsAndPictures<'a> {
         }
     }
 
-    /// Renders the pictures whose times are at or before `t`, from the present state.
+    /// Renders the pictures and animation frames whose times are at or before `t`, from the present
+    /// state.
     fn render_pictures_up_to(&mut self, sim: &Simulation, t: f64) {
+        if let Some(animation) = &mut self.animation {
+            if let Err(e) = animation.frames_up_to(sim, t) {
+                self.animation_error = Some(e);
+                self.animation = None;
+            }
+        }
         while self.pictures.peek().is_some_and(|&&tp| tp <= t + 1e-12) {
             let tp = self.pictures.next().copied().unwrap_or(t);
             let path = self.out.join(format!("picture_t{:.3}.png", tp));
@@ -130,7 +154,11 @@ pub fn step_through_outputs(
         let t = match step {
             Ok(StepEnd::Reached(t)) => t,
             Ok(StepEnd::BeforeNextOutput) => continue,
-            Ok(StepEnd::AllRowsWritten) => break,
+            Ok(StepEnd::AllRowsWritten) => {
+                // The run is at t_end to rounding: the frames left are of this state.
+                outputs.render_pictures_up_to(sim, t_end);
+                break;
+            }
             Err(e) => return Some(e),
         };
         outputs.snapshot_if_due(sim, written, next, times.len());

@@ -24,4 +24,7 @@ pub struct Summary {
     pub error: Option<String>,
     /// Errors against reference data, by name.
     pub metrics: BTreeMap<String, f64>,
+    /// Frames of animation.gif, when one was written.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub animation_frames: Option<usize>,
 }

@@ -217,6 +217,12 @@ pub const SCENE_KEYS: &[SceneKey] = &[
     ),
     key("run.plots", "", "write PNG plots of the time series"),
     key(
+        "run.frame_interval",
+        "s",
+        "time between frames of `animation.gif` (particles coloured by pressure, shown at 10 frames per \
+         second); 0: no animation. `plunge run --no-animation` (or `--no-plots`) skips it",
+    ),
+    key(
         "run.reference_penetration",
         "",
         "CSV (`t_s`, `H_m`) of reference penetration for the penetration plot and metric, relative to the \

@@ -273,6 +273,9 @@ pub struct Run {
     pub picture_times: Vec<f64>,
     /// Write PNG plots of the time series (default true).
     pub plots: bool,
+    /// Time between frames of `plunge run`'s `animation.gif`, s; 0 writes no animation (default 0.02:
+    /// shown at 10 frames per second, 5 times slower than the flow).
+    pub frame_interval: f64,
     /// Reference data file (CSV) for the penetration plot and metric, relative to the scene file.
     pub reference_penetration: Option<String>,
     /// `plunge run` lands a sub-step on every output time (and on every `numerics.sync_interval`), as an
@@ -291,6 +294,7 @@ impl Default for Run {
             snapshot_interval: 0.1,
             picture_times: Vec::new(),
             plots: true,
+            frame_interval: 0.02,
             reference_penetration: None,
             step_to_outputs: false,
         }

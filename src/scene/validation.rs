@@ -206,6 +206,7 @@ fn check_run(r: &Run) -> Result<(), SceneError> {
     non_negative(r.t_end, "run.t_end")?;
     positive(r.output_interval, "run.output_interval")?;
     non_negative(r.snapshot_interval, "run.snapshot_interval")?;
+    non_negative(r.frame_interval, "run.frame_interval")?;
     for t in &r.picture_times {
         require(
             t.is_finite() && *t >= 0.0,
