@@ -199,14 +199,15 @@ def connect(scheduler: str | None = None, workers: int = 2, timeout: float = 10.
 
 def sweep(cases: Iterable[dict], out: str | os.PathLike = "out/sweep", client=None, scheduler: str | None = None,
           workers: int = 2, fmu=None, times: Sequence[float] = PENETRATION_TIMES, as_frame: bool = True,
-          log: Callable[[str], None] | None = print):
+          log: Callable[[str], None] | None = print, connect_timeout: float = 10.0):
     """Runs a table of drops (each case a dict of `drop_case` keys: density, drop_height, dx, scheme,
     t_end, h, ... and FMU parameters such as `fluid.viscosity`; `grid(...)` makes one) and returns the
     table, one row per case in the order given: a pandas DataFrame, or with `as_frame=False` a dict of
     numpy arrays.
 
-    `client` is a dask.distributed Client to run on; else `scheduler` a scheduler address; else a
-    LocalCluster of `workers` processes is started (and closed at the end). `scheduler="serial"` runs the
+    `client` is a dask.distributed Client to run on; else `scheduler` a scheduler address (given up on
+    after `connect_timeout` s); else a LocalCluster of `workers` processes is started (and closed at the
+    end); a script that starts one needs the `if __name__ == "__main__":` guard of multiprocessing. `scheduler="serial"` runs the
     cases one after another in this process, without Dask. Every case is validated first (SweepError);
     the cases already written in `out` are skipped. `fmu` is the FMU's path as the workers see it
     (default: each worker's `fmu_path()`). See the module's documentation for the files written."""
@@ -221,7 +222,18 @@ def sweep(cases: Iterable[dict], out: str | os.PathLike = "out/sweep", client=No
         if identifier in first:
             raise SweepError(f"{_describe(index, cases[index])} repeats case {first[identifier]}")
         first[identifier] = index
-    out = Path(out)
+    own_client = client is None and scheduler not in (None, "serial")
+    if own_client:
+        client, _ = connect(scheduler, workers, connect_timeout)  # unreachable: SweepError, nothing ran
+    try:
+        return _sweep(cases, identifiers, Path(out), client, scheduler, workers, fmu, times, as_frame, log)
+    finally:
+        if own_client:
+            client.close()
+
+
+def _sweep(cases, identifiers, out, client, scheduler, workers, fmu, times, as_frame, log):
+    """The sweep of validated cases (see `sweep`)."""
     (out / "cases").mkdir(parents=True, exist_ok=True)
     _remove_temporaries(out)
     todo = [(i, c) for i, c in zip(identifiers, cases) if _written(out, i, c) is None]
@@ -232,7 +244,7 @@ def sweep(cases: Iterable[dict], out: str | os.PathLike = "out/sweep", client=No
             row = run_case(case, str(out), fmu, times)
             log(f"  [{k + 1}/{len(todo)}] {identifier} {row['stop_reason']}, {row['wall_time_s']:.1f} s")
     elif todo:
-        _run_on_dask(todo, out, client, scheduler, workers, fmu, times, log)
+        _run_on_dask(todo, out, client, workers, fmu, times, log)
     if todo:
         log(f"ran {len(todo)} cases in {time.perf_counter() - started:.1f} s")
     _remove_temporaries(out)
@@ -245,14 +257,14 @@ def sweep(cases: Iterable[dict], out: str | os.PathLike = "out/sweep", client=No
     return _write_table(rows, out, as_frame)
 
 
-def _run_on_dask(todo, out, client, scheduler, workers, fmu, times, log) -> None:
+def _run_on_dask(todo, out, client, workers, fmu, times, log) -> None:
     """Submits one task per case and waits for them all; a task whose worker died is re-run by the
     scheduler on another worker."""
     from dask.distributed import as_completed
 
     cluster = None
     if client is None:
-        client, cluster = connect(scheduler, workers)
+        client, cluster = connect(None, workers)
     try:
         sweep_key = uuid.uuid4().hex[:8]
         futures = [client.submit(run_case, case, str(out.resolve()), fmu, tuple(times), pure=False,
