@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Creates (or completes) the Python environment of the FMU tests: .venv at the repository root with
-# fmpy, pytest, numpy, fmu-manipulation-toolbox (fmutool) and libcosimpy, pinned in
-# scripts/requirements-python.txt. Idempotent: a second run changes nothing and takes a few seconds.
+# fmpy, pytest, numpy, fmu-manipulation-toolbox (fmutool), libcosimpy, matplotlib and, for the package's
+# sweeps, dask, distributed, pandas and pyarrow, pinned in scripts/requirements-python.txt. Idempotent: a
+# second run changes nothing and takes a few seconds. The package `plunge` itself (python/) is not
+# installed here: the examples and tests import it from the checkout (python/ on sys.path); its wheel is
+# scripts/build-wheel.sh's.
 #
 # Needs: python3 (3.9 or newer) with the venv module (Debian: python3-venv), and network access to PyPI.
 # The C example test also needs gcc.
@@ -22,7 +25,8 @@ fi
 
 "$venv/bin/python" - <<'PY'
 import importlib
-for name in ["fmpy", "pytest", "numpy", "fmu_manipulation_toolbox", "libcosimpy"]:
+for name in ["fmpy", "pytest", "numpy", "fmu_manipulation_toolbox", "libcosimpy", "dask", "distributed",
+             "pandas", "pyarrow"]:
     importlib.import_module(name)
 import fmpy, os
 headers = os.path.join(os.path.dirname(fmpy.__file__), "c-code", "fmi2Functions.h")

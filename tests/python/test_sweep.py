@@ -152,3 +152,29 @@ def test_an_unreachable_scheduler_is_refused_naming_its_address_before_any_case_
                           "--set", "fluid.viscosty=1e-6"],
                          env={**os.environ, "PYTHONPATH": str(ROOT / "python")}, capture_output=True, text=True)
     assert run.returncode == 2 and "unknown scene key 'fluid.viscosty'" in run.stderr, run.stderr
+
+
+def test_a_sweep_runs_on_a_scheduler_given_by_its_address(fmu_path, tmp_path, serial):
+    """`dask scheduler` and one `dask worker` started as their own processes, the sweep given only the
+    address: what scaling out to other machines takes (with `out` on a shared file system)."""
+    _, expected = serial
+    scheduler_file = tmp_path / "scheduler.json"
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "python")}
+    dask = [sys.executable, "-m", "dask"]
+    processes = [subprocess.Popen(dask + ["scheduler", "--scheduler-file", str(scheduler_file), "--port", "0",
+                                          "--no-dashboard"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.time() + 60
+        while not scheduler_file.is_file() and time.time() < deadline:
+            time.sleep(0.1)
+        address = json.loads(scheduler_file.read_text())["address"]
+        processes.append(subprocess.Popen(dask + ["worker", "--scheduler-file", str(scheduler_file), "--nworkers", "1",
+                                                  "--nthreads", "1", "--no-dashboard"], env=env,
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        table = plunge.sweep(CASES[:3], out=tmp_path / "out", scheduler=address, fmu=fmu_path)
+    finally:
+        for process in reversed(processes):
+            process.terminate()
+            process.wait(timeout=30)
+    assert address.startswith("tcp://")
+    pandas.testing.assert_frame_equal(physics(table), physics(expected.iloc[:3]), check_exact=True)
