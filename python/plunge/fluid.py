@@ -59,6 +59,8 @@ def fmu_path(given: str | os.PathLike | None = None) -> Path:
 
 _LISTENERS: dict = {}
 _KEYS = itertools.count(1)
+_DISPATCH = None  # the ctypes logger of every Fluid, alive for the process
+_REGISTRATION = None  # the struct that hands _DISPATCH to fmpy's logger proxy
 _CALLBACKS = None
 
 
@@ -70,19 +72,36 @@ def _dispatch(environment, instance_name, status, category, message):
         print(f"[{instance_name.decode() if instance_name else '?'}] {message.decode() if message else ''}")
 
 
+def _claim_logger_proxy():
+    """Makes this module's dispatcher the one target of fmpy's logger proxy again.
+
+    The proxy (which reads the variadic message) keeps ONE global target, and every FMU2Slave
+    instantiated with fmpy's default callbacks takes it over; so each Fluid call claims it back first,
+    or the messages of its FMU would go to the other's logger (and a freed one would crash)."""
+    global _DISPATCH, _REGISTRATION
+    from fmpy.logging import addLoggerProxy
+
+    if _DISPATCH is None:
+        _DISPATCH = fmi2CallbackLoggerTYPE(_dispatch)
+        _REGISTRATION = fmi2CallbackFunctions()
+    _REGISTRATION.logger = _DISPATCH
+    addLoggerProxy(byref(_REGISTRATION))  # sets _REGISTRATION.logger to the proxy
+
+
 def _shared_callbacks():
-    """The callbacks every Fluid uses, built and registered with fmpy's logger proxy once per process."""
+    """The callbacks every Fluid uses (the proxied logger, fmpy's allocator), built once per process.
+
+    Each instance gets its own struct with these functions and its own componentEnvironment, which the
+    FMU hands back with every message: the dispatcher routes the message to that instance."""
     global _CALLBACKS
     if _CALLBACKS is None:
-        from fmpy.logging import addLoggerProxy
-
+        _claim_logger_proxy()
         callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(_dispatch)
+        callbacks.logger = _REGISTRATION.logger
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(byref(callbacks))
-        _CALLBACKS = (callbacks, _dispatch)
-    return _CALLBACKS[0]
+        _CALLBACKS = callbacks
+    return _CALLBACKS
 
 
 class FMUError(RuntimeError):
@@ -127,11 +146,9 @@ class Fluid:
         self.statuses: list[int] = []
         self.echo_log = echo_log
 
-        # fmpy's logger proxy (which reads the variadic message) keeps ONE global target: a per-instance
-        # ctypes callback registered there would dangle once this object is gone, and the next FMU that
-        # logs through the proxy would call freed memory. So one module-level dispatcher is registered
-        # once; each instance gets its own callbacks struct with that (proxied) logger and its own
-        # componentEnvironment, which the FMU hands back with every message.
+        # fmpy's logger proxy keeps ONE global target (see _claim_logger_proxy): a per-instance ctypes
+        # callback registered there would dangle once this object is gone, so one module-level
+        # dispatcher is registered; each instance has its own componentEnvironment.
         shared = _shared_callbacks()
         self._key = next(_KEYS)
         self.callbacks = fmi2CallbackFunctions()
@@ -146,6 +163,7 @@ class Fluid:
             modelIdentifier=self.model_description.coSimulation.modelIdentifier,
             instanceName=name,
         )
+        _claim_logger_proxy()
         self.fmu.instantiate(callbacks=self.callbacks, loggingOn=True)
         self.t = 0.0
         self.steps = 0
@@ -171,6 +189,7 @@ class Fluid:
     def call(self, function: str, *args):
         """Calls an FMU2Slave method by name; an Error/Fatal status raises FMUError with the log messages."""
         before = len(self.messages)
+        _claim_logger_proxy()
         try:
             return getattr(self.fmu, function)(*args)
         except FMICallException as e:
@@ -261,6 +280,7 @@ class Fluid:
 
     def close(self) -> None:
         """Terminates and frees the instance and removes its extracted folder."""
+        _claim_logger_proxy()
         try:
             self.fmu.terminate()
         except Exception:
