@@ -12,6 +12,7 @@ from .coupling import SCHEMES
 
 
 def _number_or_text(text: str):
+    """A float if the text is one, else the text."""
     try:
         return float(text)
     except ValueError:
@@ -19,6 +20,7 @@ def _number_or_text(text: str):
 
 
 def _list(text: str) -> list:
+    """A comma-separated list of numbers or words."""
     return [_number_or_text(t) for t in text.split(",") if t]
 
 
@@ -46,6 +48,7 @@ def drop_command(args) -> int:
 
 
 def _setting(text: str):
+    """KEY=VALUE as (key, number or text)."""
     key, sep, value = text.partition("=")
     if not sep:
         raise SystemExit(f"--set {text}: KEY=VALUE expected")

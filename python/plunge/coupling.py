@@ -114,6 +114,7 @@ class ExplicitCoupling(CouplingScheme):
     name = "explicit"
 
     def predict(self, external: np.ndarray) -> np.ndarray:
+        """a_n = F_{n-1}/m + g."""
         return (self.force + external) / self.body.mass + self.gravity
 
 
@@ -157,6 +158,7 @@ class ImplicitCoupling(CouplingScheme):
         self.nonconverged: list = []
 
     def solve(self, a, external, h, t):
+        """Iterates the step to Newton's law (see the class), rolling the fluid back between iterates."""
         m, m_a, g, u = self.body.mass, self.added_mass, self.gravity, external
         with self.fluid.saved_state() as saved:
             omega_start = min(self.omega_max, m / (m + m_a))
@@ -279,9 +281,11 @@ class CouplingResult:
     fmu_steps: int = 0  # fmi2DoStep calls, iterations included
     messages: list = field(default_factory=list)
     jumps: list = field(default_factory=list)  # implicit: steps accepted on a closed bracket (force jump)
-    nonconverged: list = field(default_factory=list)  # implicit: (t, [(a_y, F_y, residual) per iteration]) of steps that hit max_iterations
+    # implicit: (t, [(a_y, F_y, residual) per iteration]) of the steps that hit max_iterations
+    nonconverged: list = field(default_factory=list)
 
     def __getitem__(self, name):
+        """The column `name`."""
         return self.columns[name]
 
     def to_dataframe(self):
@@ -310,6 +314,7 @@ class _Recorder:
         self.external_work = 0.0
 
     def record(self, t, a, out, iterations, residual, u):
+        """Appends the row of time t (the body as it is now, the step's outputs)."""
         energy = self.body.energy()
         p, v = self.body.position, self.body.velocity
         for name, value in [("t", t), ("x", p[0]), ("y", p[1]), ("vx", v[0]), ("vy", v[1]), ("ax", a[0]),

@@ -65,6 +65,7 @@ _CALLBACKS = None
 
 
 def _dispatch(environment, instance_name, status, category, message):
+    """The FMU's logger (through fmpy's proxy): the message to the Fluid whose componentEnvironment it carries."""
     listener = _LISTENERS.get(environment or 0)
     if listener is not None:
         listener._log(status, category, message)
@@ -169,9 +170,11 @@ class Fluid:
         self.steps = 0
 
     def __enter__(self) -> "Fluid":
+        """The fluid itself; it is closed at the end of the block."""
         return self
 
     def __exit__(self, *exc) -> None:
+        """Closes the fluid."""
         self.close()
 
     @property
@@ -180,6 +183,7 @@ class Fluid:
         return [n for n, v in self.variables.items() if v.causality == "parameter"]
 
     def _log(self, status: int, category: bytes, message: bytes):
+        """Collects a message of this instance's FMU."""
         text = f"[{STATUS_NAMES[status] if status < 6 else status}] {category.decode()}: {message.decode()}"
         self.messages.append(text)
         self.statuses.append(status)

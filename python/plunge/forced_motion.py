@@ -24,6 +24,7 @@ class ForcedMotionResult:
     wall_time: float = 0.0
 
     def __getitem__(self, name):
+        """The column `name`."""
         return self.columns[name]
 
     def to_dataframe(self):

@@ -54,6 +54,7 @@ def grid(**axes) -> list[dict]:
 
 
 def _normal(value):
+    """A number as a float (booleans kept), anything else as it is."""
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, (int, float, np.integer, np.floating)):
@@ -74,6 +75,7 @@ def case_id(case: dict) -> str:
 
 
 def _describe(index: int, case: dict) -> str:
+    """'case N (key=value, ...)' for messages."""
     return f"case {index} ({', '.join(f'{k}={v}' for k, v in case.items())})"
 
 
@@ -135,7 +137,8 @@ def case_row(case: dict, identifier: str, result: CouplingResult, times: Sequenc
         "t_reached": float(t[-1]) if not empty else 0.0,
         "max_force_y": float(np.abs(result["force_y"]).max(initial=0.0)),
         "max_force": float(np.hypot(result["force_x"], result["force_y"]).max(initial=0.0)),
-        "max_wall_load": float(max(result["wall_left_force"].max(initial=0.0), result["wall_right_force"].max(initial=0.0))),
+        "max_wall_load": float(max(result["wall_left_force"].max(initial=0.0),
+                                   result["wall_right_force"].max(initial=0.0))),
         "max_runup": float(max(result["runup_left"].max(initial=0.0), result["runup_right"].max(initial=0.0))),
         "final_penetration": float(result["penetration"][-1]) if not empty else float("nan"),
     })
@@ -207,9 +210,9 @@ def sweep(cases: Iterable[dict], out: str | os.PathLike = "out/sweep", client=No
 
     `client` is a dask.distributed Client to run on; else `scheduler` a scheduler address (given up on
     after `connect_timeout` s); else a LocalCluster of `workers` processes is started (and closed at the
-    end); a script that starts one needs the `if __name__ == "__main__":` guard of multiprocessing. `scheduler="serial"` runs the
-    cases one after another in this process, without Dask. Every case is validated first (SweepError);
-    the cases already written in `out` are skipped. `fmu` is the FMU's path as the workers see it
+    end); a script that starts one needs the `if __name__ == "__main__":` guard of multiprocessing.
+    `scheduler="serial"` runs the cases one after another in this process, without Dask. Every case is
+    validated first (SweepError); the cases already written in `out` are skipped. `fmu` is the FMU's path as the workers see it
     (default: each worker's `fmu_path()`). See the module's documentation for the files written."""
     cases = [dict(c) for c in (cases.to_dict("records") if hasattr(cases, "to_dict") else cases)]
     log = log or (lambda message: None)

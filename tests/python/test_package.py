@@ -2,7 +2,6 @@
 and docstrings, and its coupling classes against the example code they were moved from."""
 
 import importlib.util
-import inspect
 import json
 import os
 import subprocess
@@ -67,7 +66,8 @@ for name in plunge.__all__:
         for attr, member in vars(item).items():
             if inspect.isfunction(member) and not attr.startswith("_") and not inspect.getdoc(member):
                 undocumented.append(f"{name}.{attr}")
-steps = {c.name: c.step.__qualname__ for c in (plunge.ExplicitCoupling, plunge.AddedMassCoupling, plunge.ImplicitCoupling)}
+schemes = (plunge.ExplicitCoupling, plunge.AddedMassCoupling, plunge.ImplicitCoupling)
+steps = {c.name: c.step.__qualname__ for c in schemes}
 print(json.dumps({"fmu": str(plunge.fmu_path()), "file": plunge.__file__, "missing": missing,
                   "undocumented": undocumented, "module_doc": bool(plunge.__doc__), "steps": steps}))
 """
@@ -175,10 +175,12 @@ def test_a_scheme_steps_fluid_and_body_and_a_saved_state_rolls_the_fluid_back(fm
 
 
 def test_forced_motion_and_drop_return_numpy_columns_and_dataframes(fmu_path):
-    entry = plunge.forced_motion(lambda t: (0.357 - 1.0 * t, -1.0, 0.0), 0.02, COARSE_DX, 0.002, threads=1, fmu=fmu_path)
+    entry = plunge.forced_motion(lambda t: (0.357 - 1.0 * t, -1.0, 0.0), 0.02, COARSE_DX, 0.002, threads=1,
+                                 fmu=fmu_path)
     assert entry.stop_reason == "completed" and len(entry["t"]) == 10 and entry["penetration"][-1] > 0
     assert entry.to_dataframe().shape == (10, len(entry.columns))
-    result = plunge.drop(density=500.0, dx=0.02, drop_height=0.005, t_end=0.02, scheme="added-mass", threads=1, fmu=fmu_path)
+    result = plunge.drop(density=500.0, dx=0.02, drop_height=0.005, t_end=0.02, scheme="added-mass", threads=1,
+                         fmu=fmu_path)
     assert isinstance(result["y"], np.ndarray) and result.to_dataframe()["t"].iloc[-1] == pytest.approx(0.02)
     assert result["y"][0] == pytest.approx(0.3 + 0.055 + 0.005)
     with pytest.raises(KeyError, match="heigth"):

@@ -161,16 +161,16 @@ def test_a_sweep_runs_on_a_scheduler_given_by_its_address(fmu_path, tmp_path, se
     scheduler_file = tmp_path / "scheduler.json"
     env = {**os.environ, "PYTHONPATH": str(ROOT / "python")}
     dask = [sys.executable, "-m", "dask"]
+    quiet = {"env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     processes = [subprocess.Popen(dask + ["scheduler", "--scheduler-file", str(scheduler_file), "--port", "0",
-                                          "--no-dashboard"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+                                          "--no-dashboard"], **quiet)]
     try:
         deadline = time.time() + 60
         while not scheduler_file.is_file() and time.time() < deadline:
             time.sleep(0.1)
         address = json.loads(scheduler_file.read_text())["address"]
         processes.append(subprocess.Popen(dask + ["worker", "--scheduler-file", str(scheduler_file), "--nworkers", "1",
-                                                  "--nthreads", "1", "--no-dashboard"], env=env,
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+                                                  "--nthreads", "1", "--no-dashboard"], **quiet))
         table = plunge.sweep(CASES[:3], out=tmp_path / "out", scheduler=address, fmu=fmu_path)
     finally:
         for process in reversed(processes):
