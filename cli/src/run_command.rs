@@ -109,14 +109,14 @@ pub fn run(args: RunArgs) -> ExitCode {
     };
     let pressure_scale = picture_pressure_scale(scene, &sim);
     let mut failures = Vec::new();
-    let animation = if setup.animation {
+    let mut animation = None;
+    if setup.animation {
         let frames = output_times(scene.run.t_end, scene.run.frame_interval);
-        Animation::create(&args.out.join(ANIMATION), &sim, frames, pressure_scale)
-            .map_err(|e| failures.push(e))
-            .ok()
-    } else {
-        None
-    };
+        match Animation::create(&args.out.join(ANIMATION), &sim, frames, pressure_scale) {
+            Ok(a) => animation = Some(a),
+            Err(e) => failures.push(e),
+        }
+    }
     let mut outputs = SnapshotsAndPictures::new(
         &args.out,
         setup.snapshots.then_some(snapshot_dir),
