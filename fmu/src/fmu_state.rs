@@ -5,8 +5,11 @@
 //! Restoring it and stepping with the same inputs reproduces the same outputs bit for bit.
 //!
 //! Byte form: the magic `plungeFS`, a format version (u32), the payload length (u64), an FNV-1a 64
-//! checksum of the payload (u64), all little-endian, then the payload (bincode). A truncated or altered
-//! blob is refused with a message, never read as garbage.
+//! checksum (u64) of the version, the length and the payload, all little-endian, then the payload
+//! (bincode). The header keeps this layout in every format version, so a blob is told apart as:
+//! truncated (shorter than its header says), damaged (checksum mismatch), written by another build
+//! (intact, but another format version or GUID), and each refusal says which. Format 1 (before issue
+//! 17) had the checksum over the payload alone; such a blob is recognised as another build's.
 
 use crate::communication_clock::CommunicationClock;
 use crate::fmu_error::FmuError;
@@ -17,7 +20,7 @@ use plunge_core::{Scene, SimulationState};
 use serde::{Deserialize, Serialize};
 
 const MAGIC: &[u8; 8] = b"plungeFS";
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 
 /// The simulation part of a snapshot.
@@ -64,54 +67,69 @@ impl Snapshot {
         bytes.extend_from_slice(MAGIC);
         bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
         bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&fnv1a_64(&body).to_le_bytes());
+        let checksum = checksum(&bytes[8..20], &body);
+        bytes.extend_from_slice(&checksum.to_le_bytes());
         bytes.extend_from_slice(&body);
         bytes
     }
 
-    /// Reads the byte form, checking magic, version, length, checksum, GUID and the table's shape.
+    /// Reads the byte form, checking magic, length, checksum, version, GUID and the table's shape.
     pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, FmuError> {
         let bad = |why: String| FmuError::new(format!("serialized FMU state refused: {why}"));
         if bytes.len() < HEADER_LEN {
             return Err(bad(format!(
-                "{} bytes, shorter than the {HEADER_LEN}-byte header",
+                "{} bytes, shorter than the {HEADER_LEN}-byte header: truncated, or no FMU state",
                 bytes.len()
             )));
         }
         if &bytes[0..8] != MAGIC {
-            return Err(bad("it does not start with the plunge state marker".into()));
+            return Err(bad(
+                "it does not start with the plunge state marker `plungeFS`: not a state of this FMU, or \
+                 damaged in its first bytes"
+                    .into(),
+            ));
         }
         let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-        if version != FORMAT_VERSION {
-            return Err(bad(format!(
-                "format version {version}, this FMU reads {FORMAT_VERSION}"
-            )));
-        }
         let length = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
-        let checksum = u64::from_le_bytes(bytes[20..28].try_into().expect("8 bytes"));
+        let stored = u64::from_le_bytes(bytes[20..28].try_into().expect("8 bytes"));
         let body = &bytes[HEADER_LEN..];
         if length != body.len() as u64 {
             return Err(bad(format!(
-                "the header announces {length} payload bytes, {} are given",
+                "the header announces {length} payload bytes, {} are given: truncated or damaged",
                 body.len()
             )));
         }
-        if fnv1a_64(body) != checksum {
+        if checksum(&bytes[8..20], body) != stored {
+            if version == 1 && fnv1a_64(body) == stored {
+                return Err(bad(format!(
+                    "it was written by another build of plunge (format version 1, this FMU reads \
+                     {FORMAT_VERSION}); the bytes are intact"
+                )));
+            }
             return Err(bad(
-                "checksum mismatch: the bytes were altered or truncated".into(),
+                "checksum mismatch: the bytes were damaged (altered or cut) after they were written"
+                    .into(),
             ));
         }
-        let payload: Payload =
-            bincode::deserialize(body).map_err(|e| bad(format!("unreadable payload: {e}")))?;
+        if version != FORMAT_VERSION {
+            return Err(bad(format!(
+                "it was written by another build of plunge (format version {version}, this FMU reads \
+                 {FORMAT_VERSION}); the bytes are intact"
+            )));
+        }
+        let payload: Payload = bincode::deserialize(body)
+            .map_err(|e| bad(format!("unreadable payload (intact bytes, same format version): {e}")))?;
         if payload.guid != model_description::guid() {
             return Err(bad(format!(
-                "it was saved by an FMU with GUID {}, this one is {}",
+                "it was written by another build of plunge (GUID {}, this one is {}); the bytes are intact",
                 payload.guid,
                 model_description::guid()
             )));
         }
         if !payload.store.matches_table() {
-            return Err(bad("its variables do not match this FMU's table".into()));
+            return Err(bad(
+                "its variables do not match this FMU's table, or hold a value that is not finite".into(),
+            ));
         }
         let machine_state = MachineState::from_bit(payload.machine_state)
             .filter(|s| SAVABLE_STATES.contains(s))
@@ -119,6 +137,9 @@ impl Snapshot {
         let simulation = match (payload.scene_toml, payload.simulation_state) {
             (Some(text), Some(state)) => {
                 let scene = Scene::from_toml(&text).map_err(|e| bad(format!("its scene: {e}")))?;
+                if !is_finite(&state) {
+                    return Err(bad("its simulation state holds a value that is not finite".into()));
+                }
                 Some(SimulationSnapshot { scene, state })
             }
             (None, None) => None,
@@ -154,9 +175,48 @@ pub const SAVABLE_STATES: [MachineState; 5] = [
     MachineState::Terminated,
 ];
 
+/// Whether every number a step reads from `state` is finite (a state this FMU saved always is).
+fn is_finite(state: &SimulationState) -> bool {
+    let vectors = |v: &[nalgebra::Vector2<f64>]| v.iter().all(|x| x.x.is_finite() && x.y.is_finite());
+    let numbers = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let p = &state.particles;
+    let load = &state.body_load;
+    numbers(&[state.time, state.max_acceleration, state.last_dt, load.torque])
+        && vectors(&[load.pressure, load.viscous, load.pressure_pairwise])
+        && vectors(&p.position)
+        && vectors(&p.velocity)
+        && vectors(&p.normal)
+        && numbers(&p.pressure)
+        && vectors(&state.pressure_gradient)
+        && numbers(&state.response_x)
+        && numbers(&state.response_y)
+        && state.body.as_ref().is_none_or(|b| {
+            numbers(&[
+                b.radius,
+                b.mass,
+                b.inertia,
+                b.angle,
+                b.angular_velocity,
+                b.angular_acceleration,
+            ]) && vectors(&[b.center, b.velocity, b.acceleration])
+                && vectors(&b.offsets)
+                && numbers(&b.added_mass.concat())
+        })
+}
+
+/// The checksum of the byte form: FNV-1a 64 over the version and length fields, then the payload.
+fn checksum(version_and_length: &[u8], payload: &[u8]) -> u64 {
+    fnv1a_64_from(fnv1a_64(version_and_length), payload)
+}
+
 /// FNV-1a, 64 bits.
 fn fnv1a_64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
+    fnv1a_64_from(0xcbf29ce484222325, bytes)
+}
+
+/// FNV-1a, 64 bits, continued from `hash`.
+fn fnv1a_64_from(hash: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(hash, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
     })
 }
@@ -188,6 +248,40 @@ mod tests {
             bad[k] ^= 0x10;
             assert!(Snapshot::from_bytes(&bad).is_err(), "byte {k}");
         }
+    }
+
+    #[test]
+    fn a_state_of_another_build_is_told_apart_from_a_damaged_one() {
+        let bytes = snapshot().to_bytes();
+        let refusal = |b: &[u8]| Snapshot::from_bytes(b).unwrap_err().message;
+        // Format 1 (before issue 17): the checksum over the payload alone.
+        let mut v1 = bytes.clone();
+        v1[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let sum = fnv1a_64(&v1[HEADER_LEN..]);
+        v1[20..28].copy_from_slice(&sum.to_le_bytes());
+        let m = refusal(&v1);
+        assert!(m.contains("another build") && m.contains("format version 1"), "{m}");
+        // A later format, intact.
+        let mut v3 = bytes.clone();
+        v3[8..12].copy_from_slice(&3u32.to_le_bytes());
+        let sum = checksum(&v3[8..20], &v3[HEADER_LEN..]);
+        v3[20..28].copy_from_slice(&sum.to_le_bytes());
+        let m = refusal(&v3);
+        assert!(m.contains("another build") && m.contains("format version 3"), "{m}");
+        // The version field damaged is damage, not another build.
+        let mut hit = bytes.clone();
+        hit[9] ^= 4;
+        let m = refusal(&hit);
+        assert!(m.contains("damaged") && !m.contains("another build"), "{m}");
+    }
+
+    #[test]
+    fn a_non_finite_value_in_an_intact_blob_is_refused() {
+        let mut s = snapshot();
+        s.store
+            .publish_real(crate::variables::Var::ForceY, f64::NAN);
+        let m = Snapshot::from_bytes(&s.to_bytes()).unwrap_err().message;
+        assert!(m.contains("not finite"), "{m}");
     }
 
     #[test]

@@ -283,9 +283,11 @@ impl Instance {
         let simulation = &mut running.simulation;
         let scene = simulation.scene();
         let (dx, width) = (scene.numerics.dx, scene.basin.width);
+        let highest = plunge_core::scene::highest_body_centre(&scene.basin, dx);
         let body = simulation.body().expect("the FMU's scenes have a body");
         let radius = body.radius;
-        check_inside_basin(position, radius, width)?;
+        check_inside_basin(position, radius, width, highest)?;
+        check_trajectory_height(position.y, velocity.y, acceleration.y, h, highest)?;
         let mut status = Status::Ok;
         let jump = (position - body.center).norm();
         if jump > tolerance * dx {
@@ -301,6 +303,7 @@ impl Instance {
             status = Status::Warning;
         }
         simulation.set_prescribed_kinematics(position, velocity, acceleration)?;
+        check_substep_budget(simulation, target, h)?;
         let force_before = Vector2::new(self.store.real(Var::ForceX), self.store.real(Var::ForceY));
         let report = simulation.advance_to(target)?;
         let observables = running.simulation.observables();
@@ -504,8 +507,47 @@ fn unknown_handle(handle: usize) -> FmuError {
     ))
 }
 
+/// The most sub-steps one communication step may need (at the stable step of its start). A step of
+/// h = 1e300 s, or a scene whose stable step is 1e-300 s (gravity 1e300, numerics.dt_max 1e-300), would
+/// otherwise run for ever; 100 000 sub-steps are minutes of simulated time at dx = 5 mm.
+pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e5;
+
+/// Refuses a communication step that would need more than [`MAX_SUBSTEPS_PER_STEP`] sub-steps.
+fn check_substep_budget(simulation: &Simulation, target: f64, h: f64) -> Result<(), FmuError> {
+    let stable = simulation.stable_dt();
+    let needed = (target - simulation.time()) / stable;
+    if needed.is_nan() || needed > MAX_SUBSTEPS_PER_STEP {
+        return Err(FmuError::new(format!(
+            "a step of h = {h} s needs about {needed:.3e} sub-steps of the stable {stable:.3e} s, more than \
+             the {MAX_SUBSTEPS_PER_STEP:.0e} one fmi2DoStep may take; take shorter communication steps (or \
+             check numerics.dt_max and the fluid parameters)"
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a step whose trajectory y + v s + a s²/2 (0 ≤ s ≤ h) climbs above `highest` or overflows.
+fn check_trajectory_height(y: f64, v: f64, a: f64, h: f64, highest: f64) -> Result<(), FmuError> {
+    let at = |s: f64| y + v * s + 0.5 * a * s * s;
+    let peak_time = if a < 0.0 { (-v / a).clamp(0.0, h) } else { h };
+    let top = at(peak_time).max(at(h));
+    if !(top <= highest) {
+        return Err(FmuError::new(format!(
+            "the inputs body.y = {y} m, body.vy = {v} m/s, body.ay = {a} m/s2 take the cylinder to y = {top:.4e} m \
+             within the step of {h} s, higher than {highest:.4e} m, the most the neighbour search's cell grid \
+             can span at this spacing"
+        )));
+    }
+    Ok(())
+}
+
 /// Refuses a cylinder that the position input puts through the floor or a wall.
-fn check_inside_basin(position: Vector2<f64>, radius: f64, width: f64) -> Result<(), FmuError> {
+fn check_inside_basin(
+    position: Vector2<f64>,
+    radius: f64,
+    width: f64,
+    highest: f64,
+) -> Result<(), FmuError> {
     let (x, y) = (position.x, position.y);
     if !(x.is_finite() && y.is_finite()) {
         return Err(FmuError::new(format!(
@@ -516,6 +558,12 @@ fn check_inside_basin(position: Vector2<f64>, radius: f64, width: f64) -> Result
         return Err(FmuError::new(format!(
             "body.y = {y} m puts the cylinder (radius {radius} m) through the floor: its bottom would be at {:.4} m",
             y - radius
+        )));
+    }
+    if y > highest {
+        return Err(FmuError::new(format!(
+            "body.y = {y} m is higher than {highest:.4e} m, the most the neighbour search's cell grid can \
+             span at this spacing"
         )));
     }
     if x - radius <= 0.0 || x + radius >= width {

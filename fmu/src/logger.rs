@@ -47,9 +47,11 @@ impl Logger {
         self.enabled[category as usize]
     }
 
-    /// Sends `message` if its category is on and the importer gave a logger.
+    /// Sends `message` if its category is on and the importer gave a logger. Errors are always sent:
+    /// the reason for an fmi2Error is no debug message, and a master that switched all categories off
+    /// (`fmi2SetDebugLogging(c, fmi2False, 0, NULL)`) still needs it.
     pub fn log(&self, status: Status, category: LogCategory, message: &str) {
-        if !self.is_enabled(category) {
+        if !self.is_enabled(category) && status != Status::Error {
             return;
         }
         let Some(logger) = self.callbacks.logger else {

@@ -33,6 +33,31 @@ pub fn scene_file(store: &ValueStore, resources: Option<&Path>) -> Result<PathBu
     }
 }
 
+/// The largest scene file read: scenes are a few kB; a bigger file is a wrong path.
+pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
+
+/// The text of a scene file: a regular file of at most [`MAX_SCENE_FILE_BYTES`] in UTF-8. A device
+/// (`/dev/zero` would be read for ever), a folder or a huge file is refused with the path.
+pub fn read_scene_text(path: &Path) -> Result<String, FmuError> {
+    use std::io::Read;
+    let refuse = |why: String| FmuError::new(format!("cannot read the scene file {}: {why}", path.display()));
+    let metadata = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
+    if !metadata.is_file() {
+        return Err(refuse("not a regular file".into()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| refuse(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| refuse(e.to_string()))?;
+    if bytes.len() as u64 > MAX_SCENE_FILE_BYTES {
+        return Err(refuse(format!(
+            "larger than {MAX_SCENE_FILE_BYTES} bytes, too large for a scene"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| refuse(format!("not UTF-8 text ({e})")))
+}
+
 /// The `key=value` overrides of the parameters the master has set.
 pub fn parameter_overrides(store: &ValueStore) -> Vec<String> {
     VARIABLES
@@ -53,12 +78,7 @@ pub fn parameter_overrides(store: &ValueStore) -> Vec<String> {
 /// position and velocity of the inputs the master set (the scene's own values otherwise).
 pub fn build_scene(store: &ValueStore, resources: Option<&Path>) -> Result<Scene, FmuError> {
     let path = scene_file(store, resources)?;
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        FmuError::new(format!(
-            "cannot read the scene file {}: {e}",
-            path.display()
-        ))
-    })?;
+    let text = read_scene_text(&path)?;
     let mut overrides = parameter_overrides(store);
     // A scene without a body gets the default cylinder (of radius `body.radius` if set).
     overrides.push("body.motion=prescribed".to_string());

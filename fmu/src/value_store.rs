@@ -45,17 +45,16 @@ impl ValueStore {
         }
     }
 
-    /// Whether a store read from a serialized state has the shape of this FMU's table.
+    /// Whether a store read from a serialized state has the shape of this FMU's table, with finite Reals
+    /// only (a store that this FMU wrote never holds anything else).
     pub fn matches_table(&self) -> bool {
         self.values.len() == VARIABLES.len()
             && self.set_by_master.len() == VARIABLES.len()
-            && self.values.iter().zip(VARIABLES).all(|(value, v)| {
-                matches!(
-                    (value, &v.kind),
-                    (Value::Real(_), VariableType::Real { .. })
-                        | (Value::Integer(_), VariableType::Integer { .. })
-                        | (Value::String(_), VariableType::String { .. })
-                )
+            && self.values.iter().zip(VARIABLES).all(|(value, v)| match (value, &v.kind) {
+                (Value::Real(x), VariableType::Real { .. }) => x.is_finite(),
+                (Value::Integer(_), VariableType::Integer { .. })
+                | (Value::String(_), VariableType::String { .. }) => true,
+                _ => false,
             })
     }
 

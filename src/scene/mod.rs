@@ -8,6 +8,7 @@ mod validation;
 pub use key_reference::{default_text, scene_keys_markdown, SceneKey, SCENE_KEYS};
 pub use overrides::apply_override;
 pub use scene_definition::*;
+pub use validation::highest_body_centre;
 
 use crate::error::SceneError;
 

@@ -255,7 +255,20 @@ fn check_body(body: &Body, b: &Basin, dx: f64) -> Result<(), SceneError> {
             "the cylinder (y = {cy}, r = {}) cuts the floor",
             body.radius
         ),
+    )?;
+    let highest = highest_body_centre(b, dx);
+    require(
+        cy <= highest,
+        "body.center",
+        format!("the cylinder (y = {cy}) is higher than {highest:.4e} m above the floor, the most the neighbour search's cell grid can span at dx = {dx} m"),
     )
+}
+
+/// The highest a body's centre may be, in m above the floor. The neighbour search's cell grid spans the
+/// basin up to the body, so a body at y = 1e9 m would need terabytes; at most 5e7 cells of dx × dx
+/// (as many as the particles a basin may hold) are allowed.
+pub fn highest_body_centre(b: &Basin, dx: f64) -> f64 {
+    5.0e7 * dx * dx / b.width
 }
 
 /// A forced oscillation needs `prescribed` motion, a finite amplitude and a positive frequency.

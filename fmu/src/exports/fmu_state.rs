@@ -100,8 +100,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 bytes.len()
             )));
         }
-        // SAFETY: `size` writable bytes by the caller's contract.
-        let out = unsafe { output_array(serialized_state, size, "serializedState")? };
+        // SAFETY: `size` ≥ `bytes.len()` writable bytes by the caller's contract; only the state's own
+        // bytes are written (a larger buffer, or a huge `size`, is never made into a slice).
+        let out = unsafe { output_array(serialized_state, bytes.len(), "serializedState")? };
         for (o, b) in out.iter_mut().zip(bytes) {
             *o = *b as fmi2Byte;
         }

@@ -91,11 +91,7 @@ pub unsafe fn input_array<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<
     if n == 0 {
         return Ok(&[]);
     }
-    if ptr.is_null() {
-        return Err(FmuError::new(format!(
-            "{what} is NULL but {n} values were announced"
-        )));
-    }
+    check_array::<T>(ptr.is_null(), n, what)?;
     // SAFETY: non-NULL, and the caller guarantees n valid elements.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
@@ -113,11 +109,24 @@ pub unsafe fn output_array<'a, T>(
     if n == 0 {
         return Ok(&mut []);
     }
-    if ptr.is_null() {
+    check_array::<T>(ptr.is_null(), n, what)?;
+    // SAFETY: non-NULL, and the caller guarantees n writable elements.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// Refuses a NULL array and a count no array can have: more bytes than `isize::MAX` (a negative
+/// number cast to `size_t`, say), which `std::slice::from_raw_parts` must never be given.
+fn check_array<T>(is_null: bool, n: usize, what: &str) -> Result<(), FmuError> {
+    if is_null {
         return Err(FmuError::new(format!(
             "{what} is NULL but {n} values were announced"
         )));
     }
-    // SAFETY: non-NULL, and the caller guarantees n writable elements.
-    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+    let largest = isize::MAX as usize / std::mem::size_of::<T>().max(1);
+    if n > largest {
+        return Err(FmuError::new(format!(
+            "{what}: {n} values announced, more than any array can hold (a negative count cast to size_t?)"
+        )));
+    }
+    Ok(())
 }

@@ -90,6 +90,21 @@ unsafe extern "C" fn record_message(
     }
 }
 
+/// Callbacks whose logger records into `log` (which must outlive the instance they are given to).
+pub fn callbacks_recording_into(log: &Log) -> CallbackFunctions {
+    CallbackFunctions {
+        // SAFETY: see `record_message`; on x86-64 System V a variadic call with pointer arguments passes
+        // them exactly as a call of this fixed-arity function does.
+        logger: Some(unsafe {
+            std::mem::transmute::<FixedLogger, Logger>(record_message as FixedLogger)
+        }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: log as *const Log as *mut c_void,
+    }
+}
+
 macro_rules! functions {
     ($($name:ident : $ty:ty;)*) => {
         /// Every exported function, resolved at load (as fmpy does: a missing one fails the load).
@@ -181,11 +196,17 @@ pub fn library_path() -> PathBuf {
 
 /// A folder holding resources/default_scene.toml, unique to `name`; returns its `file:` URI.
 pub fn resources(name: &str) -> (PathBuf, String) {
+    resources_with_scene(name, &plunge_default_scene())
+}
+
+/// A folder holding resources/default_scene.toml with the text `scene`, unique to `name`; returns
+/// its `file:` URI.
+pub fn resources_with_scene(name: &str, scene: &str) -> (PathBuf, String) {
     let dir = std::env::temp_dir()
         .join(format!("plunge fmu test {name} {}", std::process::id()))
         .join("resources");
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("default_scene.toml"), plunge_default_scene()).unwrap();
+    std::fs::write(dir.join("default_scene.toml"), scene).unwrap();
     let uri = format!(
         "file://{}",
         dir.display()
@@ -219,17 +240,7 @@ impl Fmu {
     /// Instantiates with a recording logger; `guid` None = the right one.
     pub fn instantiate(&self, name: &str, guid_override: Option<&str>, uri: &str) -> Instance<'_> {
         let log = Box::new(Log::default());
-        let callbacks = Box::new(CallbackFunctions {
-            // SAFETY: see `record_message`; on x86-64 System V a variadic call with pointer arguments passes
-            // them exactly as a call of this fixed-arity function does.
-            logger: Some(unsafe {
-                std::mem::transmute::<FixedLogger, Logger>(record_message as FixedLogger)
-            }),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &*log as *const Log as *mut c_void,
-        });
+        let callbacks = Box::new(callbacks_recording_into(&log));
         let name_c = CString::new(name).unwrap();
         let guid_c = CString::new(guid_override.map(str::to_string).unwrap_or_else(guid)).unwrap();
         let uri_c = CString::new(uri).unwrap();
@@ -426,6 +437,29 @@ pub const OUTPUTS_REAL: [&str; 16] = [
     "solver.dt",
 ];
 
+/// The coarse scene of the robustness tests (issue 17): dx = 20 mm, so a step costs little; the
+/// cylinder's radius is 65 mm because the body needs dx ≤ r/3. Its bottom starts 5 mm above the still
+/// water, moving down at 1 m/s.
+pub const COARSE_SCENE: &str = r#"
+[basin]
+width = 1.0
+height = 0.6
+water_depth = 0.3
+
+[numerics]
+dx = 0.02
+threads = 1
+
+[body]
+radius = 0.065
+center = [0.5, 0.37]
+velocity = [0.0, -1.0]
+motion = "prescribed"
+"#;
+
+/// The spacing of [`COARSE_SCENE`].
+pub const COARSE_SCENE_DX: f64 = 0.02;
+
 /// The coarse spacing the tests run at (the default cylinder needs dx ≤ r/3).
 pub const COARSE_DX: f64 = 0.018;
 
@@ -452,4 +486,45 @@ impl Entry {
         inst.set_inputs(self.x, self.y_at(t), 0.0, -self.speed);
         inst.do_step(t, h)
     }
+}
+
+/// One variable of modelDescription.xml, as an importer reads it.
+#[derive(Clone, Debug)]
+pub struct Described {
+    pub name: String,
+    pub vr: c_uint,
+    /// `Real`, `Integer` or `String`.
+    pub kind: String,
+    /// `parameter`, `input` or `output`.
+    pub causality: String,
+}
+
+/// Every variable of modelDescription.xml, in value-reference order.
+pub fn described_variables() -> Vec<Described> {
+    let xml = model_description();
+    let attribute = |text: &str, key: &str| -> String {
+        let needle = format!("{key}=\"");
+        let start = text.find(&needle).unwrap() + needle.len();
+        text[start..start + text[start..].find('"').unwrap()].to_string()
+    };
+    let mut found: Vec<Described> = xml
+        .split("<ScalarVariable ")
+        .skip(1)
+        .map(|chunk| {
+            let body = &chunk[..chunk.find("</ScalarVariable>").unwrap()];
+            let kind = ["Real", "Integer", "String", "Boolean"]
+                .into_iter()
+                .find(|k| body.contains(&format!("<{k}")))
+                .unwrap()
+                .to_string();
+            Described {
+                name: attribute(body, "name"),
+                vr: attribute(body, "valueReference").parse().unwrap(),
+                kind,
+                causality: attribute(body, "causality"),
+            }
+        })
+        .collect();
+    found.sort_by_key(|v| v.vr);
+    found
 }
