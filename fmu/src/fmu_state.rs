@@ -175,6 +175,74 @@ pub const SAVABLE_STATES: [MachineState; 5] = [
     MachineState::Terminated,
 ];
 
+/// Refuses a decoded state that does not fit the layout its scene gives (`fresh`, the state at t = 0):
+/// the particles' kinds, layers and walls, the fixed wall particles and the body's shape must be the
+/// same, and every particle and the body inside the region the neighbour search can grid. Intact bytes
+/// written by this FMU always fit; this catches damage that a checksum cannot see.
+pub fn check_fits_layout(state: &SimulationState, fresh: &SimulationState) -> Result<(), FmuError> {
+    let bad = |why: &str| {
+        Err(FmuError::new(format!(
+            "serialized FMU state refused: {why} (the bytes are intact but were not written by this FMU as they are)"
+        )))
+    };
+    let (p, q) = (&state.particles, &fresh.particles);
+    if p.len() != q.len()
+        || p.fluid_count != q.fluid_count
+        || p.body_start != q.body_start
+        || p.kind != q.kind
+        || p.layer != q.layer
+        || p.wall_side != q.wall_side
+    {
+        return bad("its particles are not laid out as its scene lays them out");
+    }
+    let walls = p.fluid_count..p.body_start;
+    if p.position[walls.clone()] != q.position[walls.clone()] || p.normal[walls.clone()] != q.normal[walls] {
+        return bad("its wall particles are not where its scene puts them");
+    }
+    match (&state.body, &fresh.body) {
+        (Some(b), Some(f)) => {
+            if b.radius != f.radius || b.mass != f.mass || b.inertia != f.inertia || b.offsets != f.offsets
+            {
+                return bad("its body is not the body of its scene");
+            }
+            let k = b.kinematics.as_ref();
+            let kinematics_finite = k.is_none_or(|k| {
+                k.t0.is_finite()
+                    && [k.position, k.velocity, k.acceleration]
+                        .iter()
+                        .all(|v| v.x.is_finite() && v.y.is_finite())
+            });
+            if !kinematics_finite {
+                return bad("its body's kinematics are not finite");
+            }
+        }
+        (None, None) => {}
+        _ => return bad("its body is not the body of its scene"),
+    }
+    let (lo, hi) = bounding_box(&q.position);
+    let margin = (hi - lo).norm();
+    let inside = |v: &nalgebra::Vector2<f64>| {
+        v.x >= lo.x - margin && v.x <= hi.x + margin && v.y >= lo.y - margin && v.y <= hi.y + 10.0 * margin
+    };
+    if !p.position.iter().all(inside) || !state.body.as_ref().is_none_or(|b| inside(&b.center)) {
+        return bad("it has particles far outside the basin");
+    }
+    if !(state.time >= 0.0 && state.last_dt >= 0.0) {
+        return bad("its clock runs backwards");
+    }
+    Ok(())
+}
+
+fn bounding_box(points: &[nalgebra::Vector2<f64>]) -> (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>) {
+    points.iter().fold(
+        (
+            nalgebra::Vector2::repeat(f64::INFINITY),
+            nalgebra::Vector2::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
+
 /// Whether every number a step reads from `state` is finite (a state this FMU saved always is).
 fn is_finite(state: &SimulationState) -> bool {
     let vectors = |v: &[nalgebra::Vector2<f64>]| v.iter().all(|x| x.x.is_finite() && x.y.is_finite());

@@ -490,6 +490,7 @@ impl Instance {
         if let Some(sim) = &snapshot.simulation {
             // Check now that the state fits its scene, rather than at fmi2SetFMUstate.
             let mut probe = Simulation::new(sim.scene.clone())?;
+            crate::fmu_state::check_fits_layout(&sim.state, probe.state())?;
             probe.set_state(sim.state.clone())?;
         }
         Ok(self.register(snapshot))
