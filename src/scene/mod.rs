@@ -19,7 +19,11 @@ impl Scene {
     pub fn from_toml_with_overrides(text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
         let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| SceneError {
             key: String::new(),
-            message: format!("not valid TOML: {}", e.message()),
+            message: format!(
+                "not valid TOML{}: {}",
+                e.span().map_or_else(String::new, |s| line_and_column(text, s.start)),
+                e.message()
+            ),
         })?;
         for item in overrides {
             apply_override(&mut table, item)?;
@@ -49,6 +53,14 @@ impl Scene {
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).expect("a scene always serialises")
     }
+}
+
+/// " at line L, column C" of a byte offset into `text` (both counted from 1).
+fn line_and_column(text: &str, offset: usize) -> String {
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+    format!(" at line {line}, column {column}")
 }
 
 /// serde's messages put the key in backticks ("unknown field `foo`"); pull it out for the error.
