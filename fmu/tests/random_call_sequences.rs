@@ -1464,24 +1464,39 @@ fn coarse<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
     inst
 }
 
+/// An instance of the coarse scene with these parameters set, initialized with the cylinder at rest
+/// 0.1 m deep (a body that never reaches the floor, so nothing but the step's end stops the solver).
+fn coarse_at_rest<'a>(fmu: &'a Fmu, name: &str, parameters: &[(&str, f64)]) -> Instance<'a> {
+    let (_dir, uri) = resources_with_scene(name, COARSE_SCENE);
+    let inst = fmu.instantiate(name, None, &uri);
+    assert_eq!(inst.setup(0.0), OK);
+    assert_eq!(inst.enter(), OK);
+    for (p, v) in parameters {
+        assert_eq!(inst.set_real(p, *v), OK);
+    }
+    inst.set_inputs(0.5, 0.2, 0.0, 0.0);
+    assert_eq!(inst.exit(), OK, "{:#?}", inst.log.take());
+    inst.log.take();
+    inst
+}
+
 #[test]
-fn a_step_of_1e300_s_or_a_stable_step_of_1e_300_s_is_refused_instead_of_running_for_ever() {
+fn a_step_of_1e300_s_is_refused_instead_of_running_for_ever() {
     let fmu = Fmu::load();
-    let inst = coarse(&fmu, "huge step");
+    let inst = coarse_at_rest(&fmu, "huge step", &[]);
     let (_, saved) = inst.get_state();
     for h in [1e300, 1e9] {
         assert_eq!(inst.do_step(0.0, h), ERROR, "h = {h}");
         assert!(inst.log.has("sub-steps"));
         assert_eq!(inst.set_state(saved), OK);
     }
-    // Parameters that make the stable step vanish.
+}
+
+#[test]
+fn a_stable_step_of_1e_300_s_is_refused_with_the_reason() {
+    let fmu = Fmu::load();
     for (name, value) in [("numerics.dt_max", 1e-300), ("fluid.gravity", 1e300)] {
-        let (_dir, uri) = resources_with_scene(name, COARSE_SCENE);
-        let inst = fmu.instantiate(name, None, &uri);
-        assert_eq!(inst.setup(0.0), OK);
-        assert_eq!(inst.enter(), OK);
-        assert_eq!(inst.set_real(name, value), OK);
-        assert_eq!(inst.exit(), OK, "{:#?}", inst.log.take());
+        let inst = coarse_at_rest(&fmu, name, &[(name, value)]);
         assert_eq!(inst.do_step(0.0, 1e-3), ERROR, "{name} = {value}");
         assert!(inst.log.has("sub-steps"));
     }
