@@ -118,14 +118,23 @@ fn mutated_shipped_scenes_never_panic_and_every_refusal_names_the_key_or_the_lin
         tally.check(&name, &text);
         // Every line deleted, every key renamed, every value replaced by every bad value.
         for k in 0..text.lines().count() {
-            tally.check(&format!("{name} without line {}", k + 1), &replace_line(&text, k, None));
+            tally.check(
+                &format!("{name} without line {}", k + 1),
+                &replace_line(&text, k, None),
+            );
         }
         for (k, key, value) in assignments(&text) {
             let renamed = format!("{key}x = {value}");
-            tally.check(&format!("{name}: {key} renamed"), &replace_line(&text, k, Some(&renamed)));
+            tally.check(
+                &format!("{name}: {key} renamed"),
+                &replace_line(&text, k, Some(&renamed)),
+            );
             for bad in BAD_VALUES {
                 let line = format!("{key} = {bad}");
-                tally.check(&format!("{name}: {key} = {bad}"), &replace_line(&text, k, Some(&line)));
+                tally.check(
+                    &format!("{name}: {key} = {bad}"),
+                    &replace_line(&text, k, Some(&line)),
+                );
             }
         }
         // Cut after every byte (at character boundaries).
@@ -156,7 +165,11 @@ fn mutated_shipped_scenes_never_panic_and_every_refusal_names_the_key_or_the_lin
         tally.refused,
         tally.unnamed.len()
     );
-    assert!(tally.unnamed.is_empty(), "{:#?}", &tally.unnamed[..tally.unnamed.len().min(20)]);
+    assert!(
+        tally.unnamed.is_empty(),
+        "{:#?}",
+        &tally.unnamed[..tally.unnamed.len().min(20)]
+    );
 }
 
 #[test]
@@ -189,5 +202,9 @@ fn random_toml_scenes_never_panic_and_every_refusal_names_the_key_or_the_line() 
         tally.refused,
         tally.unnamed.len()
     );
-    assert!(tally.unnamed.is_empty(), "{:#?}", &tally.unnamed[..tally.unnamed.len().min(20)]);
+    assert!(
+        tally.unnamed.is_empty(),
+        "{:#?}",
+        &tally.unnamed[..tally.unnamed.len().min(20)]
+    );
 }

@@ -117,8 +117,11 @@ impl Snapshot {
                  {FORMAT_VERSION}); the bytes are intact"
             )));
         }
-        let payload: Payload = bincode::deserialize(body)
-            .map_err(|e| bad(format!("unreadable payload (intact bytes, same format version): {e}")))?;
+        let payload: Payload = bincode::deserialize(body).map_err(|e| {
+            bad(format!(
+                "unreadable payload (intact bytes, same format version): {e}"
+            ))
+        })?;
         if payload.guid != model_description::guid() {
             return Err(bad(format!(
                 "it was written by another build of plunge (GUID {}, this one is {}); the bytes are intact",
@@ -128,7 +131,8 @@ impl Snapshot {
         }
         if !payload.store.matches_table() {
             return Err(bad(
-                "its variables do not match this FMU's table, or hold a value that is not finite".into(),
+                "its variables do not match this FMU's table, or hold a value that is not finite"
+                    .into(),
             ));
         }
         let machine_state = MachineState::from_bit(payload.machine_state)
@@ -138,7 +142,9 @@ impl Snapshot {
             (Some(text), Some(state)) => {
                 let scene = Scene::from_toml(&text).map_err(|e| bad(format!("its scene: {e}")))?;
                 if !is_finite(&state) {
-                    return Err(bad("its simulation state holds a value that is not finite".into()));
+                    return Err(bad(
+                        "its simulation state holds a value that is not finite".into()
+                    ));
                 }
                 Some(SimulationSnapshot { scene, state })
             }
@@ -196,12 +202,17 @@ pub fn check_fits_layout(state: &SimulationState, fresh: &SimulationState) -> Re
         return bad("its particles are not laid out as its scene lays them out");
     }
     let walls = p.fluid_count..p.body_start;
-    if p.position[walls.clone()] != q.position[walls.clone()] || p.normal[walls.clone()] != q.normal[walls] {
+    if p.position[walls.clone()] != q.position[walls.clone()]
+        || p.normal[walls.clone()] != q.normal[walls]
+    {
         return bad("its wall particles are not where its scene puts them");
     }
     match (&state.body, &fresh.body) {
         (Some(b), Some(f)) => {
-            if b.radius != f.radius || b.mass != f.mass || b.inertia != f.inertia || b.offsets != f.offsets
+            if b.radius != f.radius
+                || b.mass != f.mass
+                || b.inertia != f.inertia
+                || b.offsets != f.offsets
             {
                 return bad("its body is not the body of its scene");
             }
@@ -222,7 +233,10 @@ pub fn check_fits_layout(state: &SimulationState, fresh: &SimulationState) -> Re
     let (lo, hi) = bounding_box(&q.position);
     let margin = (hi - lo).norm();
     let inside = |v: &nalgebra::Vector2<f64>| {
-        v.x >= lo.x - margin && v.x <= hi.x + margin && v.y >= lo.y - margin && v.y <= hi.y + 10.0 * margin
+        v.x >= lo.x - margin
+            && v.x <= hi.x + margin
+            && v.y >= lo.y - margin
+            && v.y <= hi.y + 10.0 * margin
     };
     if !p.position.iter().all(inside) || !state.body.as_ref().is_none_or(|b| inside(&b.center)) {
         return bad("it has particles far outside the basin");
@@ -233,7 +247,9 @@ pub fn check_fits_layout(state: &SimulationState, fresh: &SimulationState) -> Re
     Ok(())
 }
 
-fn bounding_box(points: &[nalgebra::Vector2<f64>]) -> (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>) {
+fn bounding_box(
+    points: &[nalgebra::Vector2<f64>],
+) -> (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>) {
     points.iter().fold(
         (
             nalgebra::Vector2::repeat(f64::INFINITY),
@@ -245,12 +261,17 @@ fn bounding_box(points: &[nalgebra::Vector2<f64>]) -> (nalgebra::Vector2<f64>, n
 
 /// Whether every number a step reads from `state` is finite (a state this FMU saved always is).
 fn is_finite(state: &SimulationState) -> bool {
-    let vectors = |v: &[nalgebra::Vector2<f64>]| v.iter().all(|x| x.x.is_finite() && x.y.is_finite());
+    let vectors =
+        |v: &[nalgebra::Vector2<f64>]| v.iter().all(|x| x.x.is_finite() && x.y.is_finite());
     let numbers = |v: &[f64]| v.iter().all(|x| x.is_finite());
     let p = &state.particles;
     let load = &state.body_load;
-    numbers(&[state.time, state.max_acceleration, state.last_dt, load.torque])
-        && vectors(&[load.pressure, load.viscous, load.pressure_pairwise])
+    numbers(&[
+        state.time,
+        state.max_acceleration,
+        state.last_dt,
+        load.torque,
+    ]) && vectors(&[load.pressure, load.viscous, load.pressure_pairwise])
         && vectors(&p.position)
         && vectors(&p.velocity)
         && vectors(&p.normal)
@@ -284,9 +305,9 @@ fn fnv1a_64(bytes: &[u8]) -> u64 {
 
 /// FNV-1a, 64 bits, continued from `hash`.
 fn fnv1a_64_from(hash: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(hash, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
-    })
+    bytes
+        .iter()
+        .fold(hash, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100000001b3))
 }
 
 #[cfg(test)]
@@ -328,14 +349,20 @@ mod tests {
         let sum = fnv1a_64(&v1[HEADER_LEN..]);
         v1[20..28].copy_from_slice(&sum.to_le_bytes());
         let m = refusal(&v1);
-        assert!(m.contains("another build") && m.contains("format version 1"), "{m}");
+        assert!(
+            m.contains("another build") && m.contains("format version 1"),
+            "{m}"
+        );
         // A later format, intact.
         let mut v3 = bytes.clone();
         v3[8..12].copy_from_slice(&3u32.to_le_bytes());
         let sum = checksum(&v3[8..20], &v3[HEADER_LEN..]);
         v3[20..28].copy_from_slice(&sum.to_le_bytes());
         let m = refusal(&v3);
-        assert!(m.contains("another build") && m.contains("format version 3"), "{m}");
+        assert!(
+            m.contains("another build") && m.contains("format version 3"),
+            "{m}"
+        );
         // The version field damaged is damage, not another build.
         let mut hit = bytes.clone();
         hit[9] ^= 4;

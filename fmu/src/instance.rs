@@ -532,7 +532,7 @@ fn check_trajectory_height(y: f64, v: f64, a: f64, h: f64, highest: f64) -> Resu
     let at = |s: f64| y + v * s + 0.5 * a * s * s;
     let peak_time = if a < 0.0 { (-v / a).clamp(0.0, h) } else { h };
     let top = at(peak_time).max(at(h));
-    if !(top <= highest) {
+    if top.is_nan() || top > highest {
         return Err(FmuError::new(format!(
             "the inputs body.y = {y} m, body.vy = {v} m/s, body.ay = {a} m/s2 take the cylinder to y = {top:.4e} m \
              within the step of {h} s, higher than {highest:.4e} m, the most the neighbour search's cell grid \

@@ -40,7 +40,12 @@ pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
 /// (`/dev/zero` would be read for ever), a folder or a huge file is refused with the path.
 pub fn read_scene_text(path: &Path) -> Result<String, FmuError> {
     use std::io::Read;
-    let refuse = |why: String| FmuError::new(format!("cannot read the scene file {}: {why}", path.display()));
+    let refuse = |why: String| {
+        FmuError::new(format!(
+            "cannot read the scene file {}: {why}",
+            path.display()
+        ))
+    };
     let metadata = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
     if !metadata.is_file() {
         return Err(refuse("not a regular file".into()));

@@ -50,12 +50,16 @@ impl ValueStore {
     pub fn matches_table(&self) -> bool {
         self.values.len() == VARIABLES.len()
             && self.set_by_master.len() == VARIABLES.len()
-            && self.values.iter().zip(VARIABLES).all(|(value, v)| match (value, &v.kind) {
-                (Value::Real(x), VariableType::Real { .. }) => x.is_finite(),
-                (Value::Integer(_), VariableType::Integer { .. })
-                | (Value::String(_), VariableType::String { .. }) => true,
-                _ => false,
-            })
+            && self
+                .values
+                .iter()
+                .zip(VARIABLES)
+                .all(|(value, v)| match (value, &v.kind) {
+                    (Value::Real(x), VariableType::Real { .. }) => x.is_finite(),
+                    (Value::Integer(_), VariableType::Integer { .. })
+                    | (Value::String(_), VariableType::String { .. }) => true,
+                    _ => false,
+                })
     }
 
     pub fn get(&self, var: Var) -> &Value {

@@ -85,7 +85,11 @@ fn every_truncation_of_a_serialized_state_is_refused_as_truncated() {
         let m = refusal(&inst);
         assert!(m.contains("truncated"), "{n} bytes: {m}");
     }
-    println!("{} truncations of a {}-byte state refused", bytes.len(), bytes.len());
+    println!(
+        "{} truncations of a {}-byte state refused",
+        bytes.len(),
+        bytes.len()
+    );
 }
 
 #[test]
@@ -146,7 +150,10 @@ fn flips_the_checksum_cannot_see_are_refused_or_step_normally() {
         let mut s = s;
         assert_eq!(inst.free_state(&mut s), OK);
         for v in inst.output_bits().iter().take(OUTPUTS_REAL.len()) {
-            assert!(f64::from_bits(*v).is_finite(), "byte {at}: an output is not finite");
+            assert!(
+                f64::from_bits(*v).is_finite(),
+                "byte {at}: an output is not finite"
+            );
         }
         // Three steps from the restored state, at its own time.
         let mut t = inst_time(&inst);
@@ -159,7 +166,10 @@ fn flips_the_checksum_cannot_see_are_refused_or_step_normally() {
             }
             assert!(status == OK || status == WARNING, "byte {at}: {status}");
             for v in inst.output_bits().iter().take(OUTPUTS_REAL.len()) {
-                assert!(f64::from_bits(*v).is_finite(), "byte {at}: an output is not finite");
+                assert!(
+                    f64::from_bits(*v).is_finite(),
+                    "byte {at}: an output is not finite"
+                );
             }
             stepped_ok += 1;
             t += H;

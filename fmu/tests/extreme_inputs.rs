@@ -45,7 +45,9 @@ fn checked(inst: &Instance, status: Status, what: &str) -> &'static str {
         }
         DISCARD | ERROR => {
             assert!(
-                messages.iter().any(|m| m.status == status || m.status == ERROR),
+                messages
+                    .iter()
+                    .any(|m| m.status == status || m.status == ERROR),
                 "{what}: status {status} without a message: {messages:#?}"
             );
             eprintln!("{what}: refused: {}", messages.last().unwrap().text);
@@ -148,7 +150,13 @@ fn a_body_jumping_ten_spacings_between_steps_is_a_warning_with_finite_outputs() 
     let mut words = Vec::new();
     let mut t = 0.0;
     let up = 0.3 + 10.0 * DX;
-    for (x, y) in [(0.5, 0.3), (0.5, up), (0.5, up), (0.5, 0.3), (0.5 + 10.0 * DX, 0.3)] {
+    for (x, y) in [
+        (0.5, 0.3),
+        (0.5, up),
+        (0.5, up),
+        (0.5, 0.3),
+        (0.5 + 10.0 * DX, 0.3),
+    ] {
         inst.set_inputs(x, y, 0.0, 0.0);
         let status = inst.do_step(t, 1e-3);
         words.push(checked(&inst, status, "jump of 10 dx"));

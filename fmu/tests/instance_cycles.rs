@@ -28,7 +28,7 @@ fn cycle(fmu: &Fmu, uri: &str, k: usize) {
     assert_eq!(inst.setup(0.0), OK);
     assert_eq!(inst.enter(), OK);
     assert_eq!(inst.exit(), OK, "{:#?}", inst.log.take());
-    if k % 10 == 0 {
+    if k.is_multiple_of(10) {
         inst.set_inputs(0.5, 0.37, 0.0, -1.0);
         assert_eq!(inst.do_step(0.0, 1e-3), OK);
         let (_, mut s) = inst.get_state();

@@ -194,24 +194,22 @@ fn legal(f: F, s: St) -> bool {
         F::Setup | F::Enter => &[Instantiated],
         F::Exit => &[Initialization],
         F::Terminate => &[StepComplete, StepFailed],
-        F::GetReal | F::GetInteger | F::GetBoolean | F::GetString | F::DirectionalDerivative => &[
-            Initialization,
-            StepComplete,
-            StepFailed,
-            Terminated,
-            Error,
-        ],
+        F::GetReal | F::GetInteger | F::GetBoolean | F::GetString | F::DirectionalDerivative => {
+            &[Initialization, StepComplete, StepFailed, Terminated, Error]
+        }
         F::SetReal | F::SetInteger | F::SetBoolean | F::SetString | F::SetInputDerivatives => {
             &[Instantiated, Initialization, StepComplete]
         }
-        F::GetState | F::SetState | F::FreeState | F::StateSize | F::Serialize | F::Deserialize => &[
-            Instantiated,
-            Initialization,
-            StepComplete,
-            StepFailed,
-            Terminated,
-            Error,
-        ],
+        F::GetState | F::SetState | F::FreeState | F::StateSize | F::Serialize | F::Deserialize => {
+            &[
+                Instantiated,
+                Initialization,
+                StepComplete,
+                StepFailed,
+                Terminated,
+                Error,
+            ]
+        }
         F::GetOutputDerivatives => &[StepComplete, StepFailed, Terminated, Error],
         F::DoStep => &[StepComplete],
         F::CancelStep => &[],
@@ -572,16 +570,12 @@ impl<'a> Runner<'a> {
             F::GetState => Call::GetState {
                 overwrite: rng.chance(0.3).then(|| rng.below(4)),
             },
-            F::SetState => Call::SetState {
-                slot: rng.below(4),
-            },
+            F::SetState => Call::SetState { slot: rng.below(4) },
             F::FreeState => Call::FreeState {
                 slot: rng.below(4),
                 null_pointer: rng.chance(0.1),
             },
-            F::StateSize => Call::StateSize {
-                slot: rng.below(4),
-            },
+            F::StateSize => Call::StateSize { slot: rng.below(4) },
             F::Serialize => Call::Serialize {
                 slot: rng.below(4),
                 short: rng.pick(&[0, 0, 0, 1, 100]),
@@ -645,9 +639,7 @@ impl<'a> Runner<'a> {
             St::StepFailed | St::Terminated | St::Error => match rng.below(4) {
                 0 => Call::Reset,
                 1 => Call::Free,
-                _ => Call::SetState {
-                    slot: rng.below(4),
-                },
+                _ => Call::SetState { slot: rng.below(4) },
             },
         }
     }
@@ -660,7 +652,10 @@ impl<'a> Runner<'a> {
                     0 => args.name = rng.pick(&[None, Some("")]),
                     1 => args.fmu_type = rng.pick(&[0, 2, -1]),
                     2 => args.guid = rng.pick(&[Some("{not-the-guid}"), Some("")]),
-                    3 => args.uri = rng.pick(&[None, Some("file:///no/such/folder"), Some("http://x")]),
+                    3 => {
+                        args.uri =
+                            rng.pick(&[None, Some("file:///no/such/folder"), Some("http://x")])
+                    }
                     4 => args.callbacks = false,
                     5 => args.logger = false,
                     _ => args.logging_on = true,
@@ -868,11 +863,12 @@ impl<'a> Runner<'a> {
     fn expectation(&self, call: &Call) -> Expect {
         let var_ok = |vr: u32, kind: &str| self.variable(vr).is_some_and(|v| v.kind == kind);
         let settable = |vr: u32| {
-            self.variable(vr).is_some_and(|v| match v.causality.as_str() {
-                "input" => true,
-                "parameter" => matches!(self.st, St::Instantiated | St::Initialization),
-                _ => false,
-            })
+            self.variable(vr)
+                .is_some_and(|v| match v.causality.as_str() {
+                    "input" => true,
+                    "parameter" => matches!(self.st, St::Instantiated | St::Initialization),
+                    _ => false,
+                })
         };
         let arrays_fine = |_: &[u32], arrays: Arrays| arrays == Arrays::Fine;
         let verdict = |good: bool| if good { Expect::Ok } else { Expect::Error };
@@ -889,9 +885,9 @@ impl<'a> Runner<'a> {
                             .iter()
                             .all(|c| !c.is_empty() && *c != "logNoSuchThing")),
             ),
-            Call::Setup { start, stop } => verdict(
-                start.is_finite() && stop.is_none_or(|s| s.is_finite() && s >= *start),
-            ),
+            Call::Setup { start, stop } => {
+                verdict(start.is_finite() && stop.is_none_or(|s| s.is_finite() && s >= *start))
+            }
             Call::Enter | Call::Terminate | Call::Reset | Call::SetInputs => Expect::Ok,
             Call::Exit => Expect::Either,
             Call::SetReal {
@@ -905,9 +901,9 @@ impl<'a> Runner<'a> {
                         .zip(values)
                         .all(|(r, v)| var_ok(*r, "Real") && settable(*r) && v.is_finite()),
             ),
-            Call::GetReal { vrs, arrays } => verdict(
-                arrays_fine(vrs, *arrays) && vrs.iter().all(|r| var_ok(*r, "Real")),
-            ),
+            Call::GetReal { vrs, arrays } => {
+                verdict(arrays_fine(vrs, *arrays) && vrs.iter().all(|r| var_ok(*r, "Real")))
+            }
             Call::SetInteger {
                 vrs,
                 values,
@@ -919,9 +915,9 @@ impl<'a> Runner<'a> {
                         .zip(values)
                         .all(|(r, v)| var_ok(*r, "Integer") && settable(*r) && *v >= 0),
             ),
-            Call::GetInteger { vrs, arrays } => verdict(
-                arrays_fine(vrs, *arrays) && vrs.iter().all(|r| var_ok(*r, "Integer")),
-            ),
+            Call::GetInteger { vrs, arrays } => {
+                verdict(arrays_fine(vrs, *arrays) && vrs.iter().all(|r| var_ok(*r, "Integer")))
+            }
             Call::SetBoolean { vrs } | Call::GetBoolean { vrs } => verdict(vrs.is_empty()),
             Call::SetString { vr, value } => {
                 verdict(value.is_some() && var_ok(*vr, "String") && settable(*vr))
@@ -930,9 +926,7 @@ impl<'a> Runner<'a> {
             Call::DoStep { offset, h } => {
                 // The documented tolerance on the communication point: 1e-9 of max(1 s, |t|).
                 let tolerance = 1e-9 * self.time.abs().max(1.0);
-                if !(h.is_finite() && *h > 0.0) || offset.abs() > tolerance {
-                    Expect::Error
-                } else if offset.is_nan() {
+                if !(h.is_finite() && *h > 0.0) || offset.abs() > tolerance || offset.is_nan() {
                     Expect::Error
                 } else {
                     Expect::Either
@@ -1025,12 +1019,15 @@ impl<'a> Runner<'a> {
             .collect();
         let mut values = vec![f64::NAN; reals.len()];
         // SAFETY: a live instance, `reals.len()` references and slots.
-        let status =
-            unsafe { (self.fmu.f.fmi2GetReal)(c, reals.as_ptr(), reals.len(), values.as_mut_ptr()) };
+        let status = unsafe {
+            (self.fmu.f.fmi2GetReal)(c, reals.as_ptr(), reals.len(), values.as_mut_ptr())
+        };
         self.counts.calls += 1;
         self.count(status);
         if status != OK {
-            return Err(format!("reading the outputs after a step returned {status}"));
+            return Err(format!(
+                "reading the outputs after a step returned {status}"
+            ));
         }
         for (r, v) in reals.iter().zip(&values) {
             if !v.is_finite() {
@@ -1058,19 +1055,30 @@ impl<'a> Runner<'a> {
                     categories,
                     null_array,
                 } => {
-                    let texts: Vec<CString> =
-                        categories.iter().map(|t| CString::new(*t).unwrap()).collect();
+                    let texts: Vec<CString> = categories
+                        .iter()
+                        .map(|t| CString::new(*t).unwrap())
+                        .collect();
                     let pointers: Vec<*const c_char> = texts.iter().map(|t| t.as_ptr()).collect();
                     (f.fmi2SetDebugLogging)(
                         c,
                         c_int::from(*on),
                         pointers.len(),
-                        if *null_array { null() } else { pointers.as_ptr() },
+                        if *null_array {
+                            null()
+                        } else {
+                            pointers.as_ptr()
+                        },
                     )
                 }
-                Call::Setup { start, stop } => {
-                    (f.fmi2SetupExperiment)(c, 0, 0.0, *start, c_int::from(stop.is_some()), stop.unwrap_or(0.0))
-                }
+                Call::Setup { start, stop } => (f.fmi2SetupExperiment)(
+                    c,
+                    0,
+                    0.0,
+                    *start,
+                    c_int::from(stop.is_some()),
+                    stop.unwrap_or(0.0),
+                ),
                 Call::Enter => (f.fmi2EnterInitializationMode)(c),
                 Call::Exit => (f.fmi2ExitInitializationMode)(c),
                 Call::Terminate => (f.fmi2Terminate)(c),
@@ -1189,7 +1197,8 @@ impl<'a> Runner<'a> {
                         );
                         if s == OK {
                             let saved = saved.expect("serialized a saved state");
-                            self.blobs.push((bytes, saved.state, saved.time, saved.trajectory));
+                            self.blobs
+                                .push((bytes, saved.state, saved.time, saved.trajectory));
                             if self.blobs.len() > 3 {
                                 self.blobs.remove(0);
                             }
@@ -1199,7 +1208,9 @@ impl<'a> Runner<'a> {
                 }
                 Call::Deserialize { blob, damage } => {
                     let source = self.blobs.get(*blob).cloned();
-                    let mut bytes = source.as_ref().map_or(b"not a state".to_vec(), |b| b.0.clone());
+                    let mut bytes = source
+                        .as_ref()
+                        .map_or(b"not a state".to_vec(), |b| b.0.clone());
                     let mut size = bytes.len();
                     match *damage {
                         Damage::None => {}
@@ -1211,12 +1222,20 @@ impl<'a> Runner<'a> {
                             let k = k % bytes.len();
                             bytes[k] ^= mask;
                         }
-                        Damage::Garbage => bytes.iter_mut().enumerate().for_each(|(k, b)| *b = (k * 31 % 251) as u8),
+                        Damage::Garbage => bytes
+                            .iter_mut()
+                            .enumerate()
+                            .for_each(|(k, b)| *b = (k * 31 % 251) as u8),
                         Damage::Empty => size = 0,
                         Damage::NegativeSize => size = usize::MAX,
                     }
                     let mut handle = null_mut();
-                    let s = (f.fmi2DeSerializeFMUstate)(c, bytes.as_ptr() as *const c_char, size, &mut handle);
+                    let s = (f.fmi2DeSerializeFMUstate)(
+                        c,
+                        bytes.as_ptr() as *const c_char,
+                        size,
+                        &mut handle,
+                    );
                     if s == OK {
                         let (_, state, time, trajectory) = source.expect("read an undamaged blob");
                         self.saved.push(Saved {
@@ -1230,11 +1249,21 @@ impl<'a> Runner<'a> {
                     s
                 }
                 Call::Unsupported(which) => match which {
-                    F::DirectionalDerivative => {
-                        (f.fmi2GetDirectionalDerivative)(c, null(), 0, null(), 0, null(), null_mut())
+                    F::DirectionalDerivative => (f.fmi2GetDirectionalDerivative)(
+                        c,
+                        null(),
+                        0,
+                        null(),
+                        0,
+                        null(),
+                        null_mut(),
+                    ),
+                    F::SetInputDerivatives => {
+                        (f.fmi2SetRealInputDerivatives)(c, null(), 0, null(), null())
                     }
-                    F::SetInputDerivatives => (f.fmi2SetRealInputDerivatives)(c, null(), 0, null(), null()),
-                    F::GetOutputDerivatives => (f.fmi2GetRealOutputDerivatives)(c, null(), 0, null(), null_mut()),
+                    F::GetOutputDerivatives => {
+                        (f.fmi2GetRealOutputDerivatives)(c, null(), 0, null(), null_mut())
+                    }
                     _ => (f.fmi2CancelStep)(c),
                 },
                 Call::Status {
@@ -1248,13 +1277,23 @@ impl<'a> Runner<'a> {
                     let s = match (which, null_value) {
                         (F::GetStatus, false) => (f.fmi2GetStatus)(c, *kind, &mut int),
                         (F::GetRealStatus, false) => (f.fmi2GetRealStatus)(c, *kind, &mut real),
-                        (F::GetIntegerStatus, false) => (f.fmi2GetIntegerStatus)(c, *kind, &mut int),
-                        (F::GetBooleanStatus, false) => (f.fmi2GetBooleanStatus)(c, *kind, &mut int),
-                        (F::GetStringStatus, false) => (f.fmi2GetStringStatus)(c, *kind, &mut string),
+                        (F::GetIntegerStatus, false) => {
+                            (f.fmi2GetIntegerStatus)(c, *kind, &mut int)
+                        }
+                        (F::GetBooleanStatus, false) => {
+                            (f.fmi2GetBooleanStatus)(c, *kind, &mut int)
+                        }
+                        (F::GetStringStatus, false) => {
+                            (f.fmi2GetStringStatus)(c, *kind, &mut string)
+                        }
                         (F::GetStatus, true) => (f.fmi2GetStatus)(c, *kind, null_mut()),
                         (F::GetRealStatus, true) => (f.fmi2GetRealStatus)(c, *kind, null_mut()),
-                        (F::GetIntegerStatus, true) => (f.fmi2GetIntegerStatus)(c, *kind, null_mut()),
-                        (F::GetBooleanStatus, true) => (f.fmi2GetBooleanStatus)(c, *kind, null_mut()),
+                        (F::GetIntegerStatus, true) => {
+                            (f.fmi2GetIntegerStatus)(c, *kind, null_mut())
+                        }
+                        (F::GetBooleanStatus, true) => {
+                            (f.fmi2GetBooleanStatus)(c, *kind, null_mut())
+                        }
                         _ => (f.fmi2GetStringStatus)(c, *kind, null_mut()),
                     };
                     if s == OK && *which == F::GetRealStatus {
@@ -1379,7 +1418,12 @@ fn shrink(fmu: &Fmu, uri: &str, mut calls: Vec<Call>) -> Vec<Call> {
 }
 
 /// One random sequence from `seed`; on failure the calls made up to the failing one.
-fn random_sequence(fmu: &Fmu, uri: &str, seed: u64, counts: &mut Counts) -> Result<(), (Vec<Call>, String)> {
+fn random_sequence(
+    fmu: &Fmu,
+    uri: &str,
+    seed: u64,
+    counts: &mut Counts,
+) -> Result<(), (Vec<Call>, String)> {
     let mut rng = Rng(seed);
     let mut runner = Runner::new(fmu, uri);
     let length = 10 + rng.below(50);
@@ -1388,7 +1432,10 @@ fn random_sequence(fmu: &Fmu, uri: &str, seed: u64, counts: &mut Counts) -> Resu
     for _ in 0..length {
         let call = runner.next_call(&mut rng);
         if trace {
-            eprintln!("trace seed {seed} state {:?} time {}: {call:?}", runner.st, runner.time);
+            eprintln!(
+                "trace seed {seed} state {:?} time {}: {call:?}",
+                runner.st, runner.time
+            );
         }
         made.push(call.clone());
         if let Err(why) = runner.execute(&call) {
@@ -1415,7 +1462,8 @@ fn env_number(name: &str) -> Option<u64> {
 #[test]
 fn random_call_sequences_keep_to_the_state_machine_and_never_give_nan() {
     let full = std::env::var_os("PLUNGE_ROBUSTNESS_FULL").is_some_and(|v| v == "1");
-    let sequences = env_number("PLUNGE_ROBUSTNESS_SEQUENCES").unwrap_or(if full { 10_000 } else { 300 });
+    let sequences =
+        env_number("PLUNGE_ROBUSTNESS_SEQUENCES").unwrap_or(if full { 10_000 } else { 300 });
     let seed = env_number("PLUNGE_ROBUSTNESS_SEED").unwrap_or(17);
     let fmu = Fmu::load();
     let (_dir, uri) = resources_with_scene("random sequences", COARSE_SCENE);
@@ -1531,7 +1579,12 @@ fn a_negative_count_cast_to_size_t_is_refused_before_any_array_is_read() {
         assert_eq!(inst.set_state(saved), OK);
         let mut s = null_mut();
         assert_eq!(
-            (fmu.f.fmi2DeSerializeFMUstate)(inst.c, bytes.as_ptr() as *const c_char, usize::MAX, &mut s),
+            (fmu.f.fmi2DeSerializeFMUstate)(
+                inst.c,
+                bytes.as_ptr() as *const c_char,
+                usize::MAX,
+                &mut s
+            ),
             ERROR
         );
         assert!(inst.log.has("more than any array can hold"));
@@ -1539,7 +1592,12 @@ fn a_negative_count_cast_to_size_t_is_refused_before_any_array_is_read() {
         let mut buffer = vec![0u8; bytes.len()];
         assert_eq!(inst.set_state(saved), OK);
         assert_eq!(
-            (fmu.f.fmi2SerializeFMUstate)(inst.c, saved, buffer.as_mut_ptr() as *mut c_char, usize::MAX),
+            (fmu.f.fmi2SerializeFMUstate)(
+                inst.c,
+                saved,
+                buffer.as_mut_ptr() as *mut c_char,
+                usize::MAX
+            ),
             OK
         );
         assert_eq!(buffer, bytes);
@@ -1551,7 +1609,10 @@ fn errors_are_logged_even_with_every_log_category_switched_off() {
     let fmu = Fmu::load();
     let inst = coarse(&fmu, "logging off");
     // SAFETY: live instance, no categories = all of them.
-    assert_eq!(unsafe { (fmu.f.fmi2SetDebugLogging)(inst.c, 0, 0, null()) }, OK);
+    assert_eq!(
+        unsafe { (fmu.f.fmi2SetDebugLogging)(inst.c, 0, 0, null()) },
+        OK
+    );
     assert_eq!(inst.do_step(0.0, -1.0), ERROR);
     assert!(inst.log.has("step size must be positive"));
 }

@@ -21,7 +21,8 @@ impl Scene {
             key: String::new(),
             message: format!(
                 "not valid TOML{}: {}",
-                e.span().map_or_else(String::new, |s| line_and_column(text, s.start)),
+                e.span()
+                    .map_or_else(String::new, |s| line_and_column(text, s.start)),
                 e.message()
             ),
         })?;
