@@ -50,10 +50,15 @@ def still_tank(folder):
 
 def floating_cylinder(folder, log):
     data = rows(folder / "timeseries.csv")
+    summary = json.loads((folder / "summary.json").read_text())
     ratio = RHO_BODY / RHO
-    level_eq = H0 + ratio * math.pi * R * R / W
+    # The water's area is its particles' (N dx^2); the cylinder displaces ratio * pi r^2 more.
+    water = summary["fluid_particles"] * summary["dx"] ** 2
+    level_eq = (water + ratio * math.pi * R * R) / W
     t_end = data[-1]["t"]
-    print(f"floating cylinder: reached t = {t_end:g} s; equilibrium centre (= free surface) {level_eq:.6f} m")
+    print(f"floating cylinder ({folder.name}): reached t = {t_end:g} s, {summary['steps']} steps, "
+          f"{summary['wall_time_s']:.0f} s wall; {summary['fluid_particles']} fluid particles; equilibrium "
+          f"centre (= free surface) ({water:.6f} + {ratio} pi r^2) / W = {level_eq:.6f} m")
     if log.exists():
         for line in log.read_text().splitlines():
             if "error" in line:
@@ -74,8 +79,9 @@ def main():
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/robustness")
     if (out / "still_tank_60s" / "timeseries.csv").exists():
         still_tank(out / "still_tank_60s")
-    if (out / "float_rho500_30s" / "timeseries.csv").exists():
-        floating_cylinder(out / "float_rho500_30s", out / "float_rho500_30s.log")
+    for name in ("float_rho500_30s", "float_rho500_at_rest_30s"):
+        if (out / name / "timeseries.csv").exists():
+            floating_cylinder(out / name, out / f"{name}.log")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,8 @@
 #   scripts/robustness.sh campaign   10 000 random FMI call sequences (PLUNGE_ROBUSTNESS_FULL=1;
 #                                    PLUNGE_ROBUSTNESS_SEED picks another set)
 #   scripts/robustness.sh valgrind   200 load/unload and 1 000 instance cycles under valgrind memcheck
-#   scripts/robustness.sh long       the 60 s still tank and the 30 s floating cylinder (plunge run),
+#   scripts/robustness.sh long       the 60 s still tank and the 30 s floating cylinder, dropped and
+#                                    placed at rest (plunge run),
 #                                    then scripts/long_runs.py on their time series
 #   scripts/robustness.sh            all three, one after the other
 #
@@ -47,7 +48,7 @@ valgrind_cycles() {
 long_runs() {
     step "long runs (plunge run, one thread each, one at a time)"
     cargo build --release -p plunge-cli
-    for scene in still_tank_60s float_rho500_30s; do
+    for scene in still_tank_60s float_rho500_30s float_rho500_at_rest_30s; do
         /usr/bin/time -f "$scene: wall %e s" nice -n 10 target/release/plunge run \
             "scripts/robustness/$scene.toml" --set numerics.threads=1 --out "$out/$scene" \
             --no-plots --no-snapshots >"$out/$scene.log" 2>&1 || true
