@@ -1136,6 +1136,31 @@ impl<'a> Runner<'a> {
                     (f.fmi2GetString)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
                 }
                 Call::DoStep { offset, h } => (f.fmi2DoStep)(c, self.time + offset, *h, 1),
+                Call::GetState { .. }
+                | Call::SetState { .. }
+                | Call::FreeState { .. }
+                | Call::StateSize { .. }
+                | Call::Serialize { .. }
+                | Call::Deserialize { .. } => self.invoke_state(c, call),
+                Call::Unsupported(_) | Call::Status { .. } => {
+                    self.invoke_other(c, call, &mut reals)
+                }
+                Call::Instantiate(_) | Call::Free | Call::NullInstance(_) => unreachable!(),
+            }
+        };
+        (status, reals)
+    }
+
+    /// The calls on saved states, as [`Self::invoke`] makes them; records what they save.
+    ///
+    /// # Safety
+    /// As for [`Self::invoke`]: `c` is a live instance and every pointer valid for what it announces.
+    unsafe fn invoke_state(&mut self, c: Component, call: &Call) -> Status {
+        let fmu = self.fmu;
+        let f = &fmu.f;
+        // SAFETY: see the function's contract.
+        unsafe {
+            match call {
                 Call::GetState { overwrite } => {
                     let mut handle = overwrite
                         .and_then(|k| self.saved.get(k))
@@ -1248,6 +1273,21 @@ impl<'a> Runner<'a> {
                     }
                     s
                 }
+                _ => unreachable!("not a state call"),
+            }
+        }
+    }
+
+    /// The unsupported functions and the status queries; a Real status read goes to `reals`.
+    ///
+    /// # Safety
+    /// As for [`Self::invoke`].
+    unsafe fn invoke_other(&mut self, c: Component, call: &Call, reals: &mut Vec<f64>) -> Status {
+        let fmu = self.fmu;
+        let f = &fmu.f;
+        // SAFETY: see the function's contract.
+        unsafe {
+            match call {
                 Call::Unsupported(which) => match which {
                     F::DirectionalDerivative => (f.fmi2GetDirectionalDerivative)(
                         c,
@@ -1305,10 +1345,9 @@ impl<'a> Runner<'a> {
                     }
                     s
                 }
-                Call::Instantiate(_) | Call::Free | Call::NullInstance(_) => unreachable!(),
+                _ => unreachable!("not an unsupported function or a status query"),
             }
-        };
-        (status, reals)
+        }
     }
 
     /// Frees what is left at the end of a sequence.
