@@ -185,7 +185,14 @@ pub const SAVABLE_STATES: [MachineState; 5] = [
 /// the particles' kinds, layers and walls, the fixed wall particles and the body's shape must be the
 /// same, and every particle and the body inside the region the neighbour search can grid. Intact bytes
 /// written by this FMU always fit; this catches damage that a checksum cannot see.
-pub fn check_fits_layout(state: &SimulationState, fresh: &SimulationState) -> Result<(), FmuError> {
+///
+/// `highest` is the highest centre a body may have (`plunge_core::scene::highest_body_centre`), the
+/// upper bound of the region for the particles too.
+pub fn check_fits_layout(
+    state: &SimulationState,
+    fresh: &SimulationState,
+    highest: f64,
+) -> Result<(), FmuError> {
     let bad = |why: &str| {
         Err(FmuError::new(format!(
             "serialized FMU state refused: {why} (the bytes are intact but were not written by this FMU as they are)"
@@ -236,7 +243,7 @@ pub fn check_fits_layout(state: &SimulationState, fresh: &SimulationState) -> Re
         v.x >= lo.x - margin
             && v.x <= hi.x + margin
             && v.y >= lo.y - margin
-            && v.y <= hi.y + 10.0 * margin
+            && v.y <= highest.max(hi.y) + margin
     };
     if !p.position.iter().all(inside) || !state.body.as_ref().is_none_or(|b| inside(&b.center)) {
         return bad("it has particles far outside the basin");

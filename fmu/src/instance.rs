@@ -490,7 +490,11 @@ impl Instance {
         if let Some(sim) = &snapshot.simulation {
             // Check now that the state fits its scene, rather than at fmi2SetFMUstate.
             let mut probe = Simulation::new(sim.scene.clone())?;
-            crate::fmu_state::check_fits_layout(&sim.state, probe.state())?;
+            let highest = plunge_core::scene::highest_body_centre(
+                &probe.scene().basin,
+                probe.scene().numerics.dx,
+            );
+            crate::fmu_state::check_fits_layout(&sim.state, probe.state(), highest)?;
             probe.set_state(sim.state.clone())?;
         }
         Ok(self.register(snapshot))

@@ -190,3 +190,17 @@ fn inst_time(inst: &Instance) -> f64 {
     assert_eq!(status, OK);
     t
 }
+
+#[test]
+fn an_intact_state_with_the_body_high_above_the_basin_is_read_back() {
+    let fmu = Fmu::load();
+    let (inst, _) = stepped(&fmu);
+    // 30 m up: legal (under the height the cell grid can span), far outside the basin's own box.
+    inst.set_inputs(0.5, 30.0, 0.0, 0.0);
+    assert_eq!(inst.do_step(3.0 * H, H), WARNING, "{:#?}", inst.log.take());
+    let (_, saved) = inst.get_state();
+    let bytes = inst.serialize(saved);
+    let (status, s) = deserialize_raw(&inst, &bytes, bytes.len());
+    assert_eq!(status, OK, "{:#?}", inst.log.take());
+    assert_eq!(inst.set_state(s), OK);
+}
