@@ -11,18 +11,6 @@ use std::ptr::null_mut;
 const HEADER_LEN: usize = 28;
 const H: f64 = 1e-3;
 
-/// SplitMix64, for the positions and masks of the flips.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-}
-
 /// The FNV-1a 64 checksum of the byte form (fmu/src/fmu_state.rs: over the version and length fields,
 /// then the payload), to write blobs whose damage the checksum cannot see.
 fn reseal(bytes: &mut [u8]) {
