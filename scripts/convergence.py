@@ -185,7 +185,7 @@ def section(table, bem, exp, study, driven_rows, pf, image, commit):
                      f"{r['bem'] * 1e3:.2f} | {r['exp'] * 1e3:.2f}")
     lines += ["", "Wall times on 2 threads of this shared 2-core machine, with other work running: a cost "
               "indication only (docs/benchmarks.md has the timed runs).", ""]
-    lines += ["", f"Boundary-element curve at 0.12 s: {np.interp(0.12, bem[:, 0], bem[:, 1]):.4f} m.", "",
+    lines += [f"Boundary-element curve at 0.12 s: {np.interp(0.12, bem[:, 0], bem[:, 1]):.4f} m.", "",
               f"![Greenhow & Lin penetration]({image})", "",
               "### The driven cylinder: centre (0.5, 0.15) m, 1 cm amplitude, 10 periods", "",
               "Potential flow (scripts/potential_flow_added_mass.py, boundary elements in this basin, linearised free "
