@@ -1,13 +1,15 @@
 //! Many instances and many loads of the library (issue 17): 200 load/unload cycles, then 1 000
-//! instantiate/initialize/free cycles with the resident memory flat (within 5 %) from cycle 500 to
-//! 1 000; the change from cycle 100 is printed. Alone in its test binary so that the memory is this
-//! test's. scripts/robustness.sh runs the same binary under valgrind memcheck (`PLUNGE_CYCLES` and
+//! instantiate/initialize/free cycles with the resident memory flat (within 5 %) from cycle 100 to
+//! 1 000: the highest resident set of cycles 901–1 000 at most 5 % above the highest of cycles 100–199.
+//! Alone in its test binary so that the memory is this test's. scripts/robustness.sh runs the same binary under valgrind memcheck (`PLUNGE_CYCLES` and
 //! `PLUNGE_LOAD_CYCLES` set the counts).
 //!
-//! Why from 500: the level at cycle 100 is not always settled. Five runs gave 8.9–9.2 MB at cycle 100 and
-//! within 2 % of it at 1 000, one (a CI run beside other work) 6.7 MB at 100 and 9.3 MB at 1 000; most
-//! likely the allocator's per-thread arenas (each instance has its own worker thread) filling up over the
-//! first cycles (valgrind finds no leak, scripts/robustness.sh).
+//! Why the highest over a hundred cycles, not the value at one cycle: the resident set toggles between
+//! levels about 1.1 MB apart from one cycle to the next (anonymous memory 1.0 / 2.2 / 3.2 MB, the mapped
+//! files steady at 5.1 MB; in either direction, with `malloc_trim(0)` as well: thread stacks and
+//! allocator caches that the next instance may or may not reuse). Compared at single cycles, runs gave
+//! −27 % to +41 % with no leak (valgrind finds none, scripts/robustness.sh); the highest level over a
+//! window is steady, and a leak raises it.
 //! A leak grows without end: a serialized state at dx 20 mm is about 117 kB, so leaking one instance per
 //! cycle adds at least about 60 MB from cycle 500 to 1 000, and one state every tenth cycle about 6 MB.
 
@@ -58,31 +60,37 @@ fn load_cycles_and_a_thousand_instances_leave_the_resident_memory_flat() {
     }
     let cycles = count("PLUNGE_CYCLES", 1000);
     let fmu = Fmu::load();
-    let (mut at_100, mut at_500) = (0, 0);
+    // Lowest and highest resident set over cycles 100–199 and over the last hundred.
+    let mut early = (u64::MAX, 0);
+    let mut late = (u64::MAX, 0);
     for k in 1..=cycles {
         cycle(&fmu, &uri, k);
-        if k == 100 {
-            at_100 = resident_bytes();
-        }
-        if k == 500 {
-            at_500 = resident_bytes();
-        }
+        let window = if (100..200).contains(&k) {
+            &mut early
+        } else if k + 100 > cycles && k >= 200 {
+            &mut late
+        } else {
+            continue;
+        };
+        let r = resident_bytes();
+        *window = (window.0.min(r), window.1.max(r));
     }
-    let at_end = resident_bytes();
-    let change = |from: u64| 100.0 * (at_end as f64 / from as f64 - 1.0);
+    let mb = |b: u64| b as f64 / 1e6;
     println!(
-        "{loads} load/unload cycles, {cycles} instance cycles; resident memory {:.1} / {:.1} / {:.1} MB \
-         at cycle 100 / 500 / {cycles} ({:+.2} % from 100, {:+.2} % from 500)",
-        at_100 as f64 / 1e6,
-        at_500 as f64 / 1e6,
-        at_end as f64 / 1e6,
-        change(at_100),
-        change(at_500)
+        "{loads} load/unload cycles, {cycles} instance cycles; resident memory {:.1}–{:.1} MB over \
+         cycles 100–199, {:.1}–{:.1} MB over the last 100 (highest {:+.2} %)",
+        mb(early.0),
+        mb(early.1),
+        mb(late.0),
+        mb(late.1),
+        100.0 * (late.1 as f64 / early.1 as f64 - 1.0)
     );
     if cycles >= 1000 {
         assert!(
-            (at_end as f64) <= 1.05 * at_500 as f64,
-            "resident memory grew from {at_500} bytes at cycle 500 to {at_end} at cycle {cycles}"
+            (late.1 as f64) <= 1.05 * early.1 as f64,
+            "resident memory grew: highest {} bytes over cycles 100–199, {} over the last 100",
+            early.1,
+            late.1
         );
     }
 }
