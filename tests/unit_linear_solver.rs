@@ -98,7 +98,7 @@ fn ilu0_of_a_tridiagonal_matrix_is_its_exact_lu() {
     let preconditioner = Preconditioner::new(PreconditionerChoice::Ilu0, &a);
     let r: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
     let mut z = vec![0.0; n];
-    preconditioner.apply(&r, &mut z);
+    preconditioner.apply(&a, &r, &mut z);
     let back = dense_product(&dense, &z);
     for (got, want) in back.iter().zip(&r) {
         assert!((got - want).abs() < 1e-12, "A (LU)⁻¹ r = {got}, r = {want}");
@@ -186,13 +186,14 @@ fn ilu0_in_the_separator_ordering_is_ilu0_of_the_renumbered_matrix() {
         .iter()
         .map(|&i| order.iter().map(|&j| dense[i][j]).collect())
         .collect();
-    let whole = Preconditioner::new(PreconditionerChoice::Ilu0, &csr(&renumbered));
+    let renumbered = csr(&renumbered);
+    let whole = Preconditioner::new(PreconditionerChoice::Ilu0, &renumbered);
     let r: Vec<f64> = (0..n * n).map(|i| ((i * 17) % 13) as f64 - 6.0).collect();
     let r_renumbered: Vec<f64> = order.iter().map(|&i| r[i]).collect();
     let mut z = vec![0.0; n * n];
     let mut z_renumbered = vec![0.0; n * n];
-    pool(2).install(|| separated.apply(&r, &mut z));
-    whole.apply(&r_renumbered, &mut z_renumbered);
+    pool(2).install(|| separated.apply(&a, &r, &mut z));
+    whole.apply(&renumbered, &r_renumbered, &mut z_renumbered);
     for (k, &i) in order.iter().enumerate() {
         assert!(
             (z[i] - z_renumbered[k]).abs() <= 1e-13 * z_renumbered[k].abs().max(1.0),

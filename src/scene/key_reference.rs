@@ -95,7 +95,18 @@ pub const SCENE_KEYS: &[SceneKey] = &[
     key(
         "numerics.preconditioner",
         "",
-        "preconditioner of the pressure solve: `ilu0` or `jacobi`",
+        "preconditioner of the pressure solve: `ilu0`, `multigrid` (smoothed aggregation, one V-cycle; \
+         iterations nearly flat in dx) or `jacobi`",
+    ),
+    key(
+        "numerics.multigrid_cell",
+        "dx",
+        "side of the multigrid's finest aggregation cells, in particle spacings",
+    ),
+    key(
+        "numerics.multigrid_sweeps",
+        "",
+        "damped-Jacobi sweeps of the multigrid before and after each coarse correction",
     ),
     key(
         "numerics.ilu_blocks",

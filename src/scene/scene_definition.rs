@@ -125,8 +125,13 @@ pub struct Numerics {
     /// penetration moved by 1e-7 m, the still tank's pressure error stayed at 4.9e-5 and the sloshing
     /// tank's spurious energy did not grow, with 16–40 % fewer iterations; docs/benchmarks.md).
     pub ppe_tolerance: f64,
-    /// Preconditioner of the pressure solve: `ilu0` or `jacobi` (default `ilu0`).
+    /// Preconditioner of the pressure solve: `ilu0`, `multigrid` or `jacobi` (default `ilu0`).
     pub preconditioner: PreconditionerChoice,
+    /// Side of the multigrid's finest aggregation cells, in particle spacings (default 4: about 16
+    /// unknowns per aggregate, the size of a particle with its kernel neighbours).
+    pub multigrid_cell: f64,
+    /// Damped-Jacobi sweeps of the multigrid before and after each coarse correction (default 1).
+    pub multigrid_sweeps: usize,
     /// Number of vertical strips of the basin for the parallel ILU(0) of the pressure solve: the
     /// unknowns within half a kernel support of a cut between strips form its separator, numbered last,
     /// so the strips' interiors are factored and swept on separate threads (solver::block_ilu). It is
@@ -194,6 +199,8 @@ impl Default for Numerics {
             sync_interval: 1e-3,
             ppe_tolerance: 1e-5,
             preconditioner: PreconditionerChoice::Ilu0,
+            multigrid_cell: 4.0,
+            multigrid_sweeps: 1,
             ilu_blocks: 4,
             ppe_max_iterations: 2000,
             density_invariance: 0.02,

@@ -157,6 +157,19 @@ fn check_solver_settings(n: &Numerics) -> Result<(), SceneError> {
         format!("must be from 1 to 64, got {}", n.ilu_blocks),
     )?;
     require(
+        n.multigrid_cell.is_finite() && (1.5..=64.0).contains(&n.multigrid_cell),
+        "numerics.multigrid_cell",
+        format!(
+            "must be from 1.5 to 64 particle spacings, got {}",
+            n.multigrid_cell
+        ),
+    )?;
+    require(
+        (1..=8).contains(&n.multigrid_sweeps),
+        "numerics.multigrid_sweeps",
+        format!("must be from 1 to 8, got {}", n.multigrid_sweeps),
+    )?;
+    require(
         n.ppe_max_iterations > 0,
         "numerics.ppe_max_iterations",
         "must be at least 1",

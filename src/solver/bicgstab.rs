@@ -73,7 +73,7 @@ pub fn solve(
             .zip(&r)
             .zip(&v)
             .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
-        preconditioner.apply(&p, &mut y);
+        preconditioner.apply(a, &p, &mut y);
         a.multiply(&y, &mut v);
         let denominator = dot(&r_hat, &v);
         if denominator == 0.0 || !denominator.is_finite() {
@@ -102,7 +102,7 @@ pub fn solve(
                 converged: true,
             };
         }
-        preconditioner.apply(&r, &mut z);
+        preconditioner.apply(a, &r, &mut z);
         a.multiply(&z, &mut t);
         let tt = dot(&t, &t);
         omega = if tt > 0.0 { dot(&t, &r) / tt } else { 0.0 };

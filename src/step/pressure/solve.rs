@@ -5,8 +5,15 @@ use crate::error::SimulationError;
 use crate::scene::Numerics;
 use crate::solver::bicgstab;
 use crate::solver::block_ilu;
-use crate::solver::preconditioner::Preconditioner;
+use crate::solver::multigrid::MultigridSettings;
+use crate::solver::preconditioner::{Preconditioner, PreconditionerLayout};
 use nalgebra::Vector2;
+
+/// Growth of the multigrid's aggregation cells from one level to the next: ×3 in side, about ×9 fewer
+/// unknowns per level.
+const MULTIGRID_COARSENING: f64 = 3.0;
+/// The multigrid solves a level of at most this many unknowns directly (dense LU, ~n³/3 operations).
+const MULTIGRID_COARSEST_SIZE: usize = 150;
 
 /// The system's matrix with its preconditioner, built once a step and used for every right-hand side
 /// of it (the main solve and a body's two acceleration responses).
@@ -44,12 +51,24 @@ impl<'a> PressureSolver<'a> {
                 )
             })
             .collect();
-        let preconditioner = Preconditioner::with_strips(
-            numerics.preconditioner,
-            &system.matrix,
-            &class_of_row,
+        let points: Vec<Vector2<f64>> = system
+            .particle_of
+            .iter()
+            .map(|&p| positions[p as usize])
+            .collect();
+        let layout = PreconditionerLayout {
+            class_of_row: &class_of_row,
             strips,
-        );
+            points: &points,
+            multigrid: MultigridSettings {
+                first_cell: numerics.multigrid_cell * numerics.dx,
+                coarsening: MULTIGRID_COARSENING,
+                coarsest_size: MULTIGRID_COARSEST_SIZE,
+                sweeps: numerics.multigrid_sweeps,
+            },
+        };
+        let preconditioner =
+            Preconditioner::build(numerics.preconditioner, &system.matrix, &layout);
         Self {
             system,
             preconditioner,

@@ -1,0 +1,219 @@
+//! Smoothed-aggregation algebraic multigrid (Vaněk, Mandel & Brezina 1996, Computing 56:179), one
+//! V-cycle per application, as the preconditioner of BiCGSTAB for the pressure system.
+//!
+//! Set-up, level by level until at most `coarsest_size` unknowns remain:
+//! - aggregates: the unknowns in one square cell (`aggregation`), side `first_cell` on the finest level
+//!   and `coarsening` times the last one's above it;
+//! - tentative prolongator P₀: 1 where unknown i is in aggregate J (the constant, the near-null space of
+//!   a Laplacian with Neumann walls);
+//! - prolongator P = (I − ω D⁻¹ A) P₀, one damped-Jacobi smoothing of P₀, ω = 4 / (3 λ), λ the
+//!   spectral radius of D⁻¹A (power iterations);
+//! - restriction R = Pᵀ and the Galerkin coarse operator A_c = R A P (`sparse_product`);
+//! - on the coarsest level, a dense LU (`dense_lu`).
+//!
+//! The cycle smooths with damped Jacobi, x ← x + ω D⁻¹ (b − A x), before and after the coarse
+//! correction: every update is row by row, so the cycle is parallel and gives the same bits with any
+//! thread count, where Gauss–Seidel or ILU sweeps are sequential. The pressure matrix is an M-matrix
+//! (positive diagonal, non-positive off-diagonals, weakly diagonally dominant, strictly so next to the
+//! free surface), not symmetric because of the Neumann rows of the boundary particles: BiCGSTAB does not
+//! need a symmetric preconditioner, so R = Pᵀ serves.
+//!
+//! The number of cycles the Krylov method needs is close to independent of the resolution, where ILU(0)
+//! needs about twice the iterations for half the spacing (docs/benchmarks.md).
+
+use super::aggregation::aggregate_by_cells;
+use super::dense_lu::DenseLu;
+use super::parallel::dot;
+use super::sparse_matrix::SparseMatrix;
+use super::sparse_product::{self, CsrMatrix};
+use nalgebra::Vector2;
+use rayon::prelude::*;
+
+/// How the hierarchy is built and cycled.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MultigridSettings {
+    /// Side of the aggregation cells on the finest level (m).
+    pub first_cell: f64,
+    /// Growth of the cell side from one level to the next.
+    pub coarsening: f64,
+    /// A level with at most this many unknowns is solved directly.
+    pub coarsest_size: usize,
+    /// Damped-Jacobi sweeps before and after the coarse correction.
+    pub sweeps: usize,
+}
+
+/// One level of the hierarchy above the finest: how to reach it from the level below.
+struct Level {
+    /// ω / aᵢᵢ of each row of the level below (its Jacobi smoother).
+    smoother_weight: Vec<f64>,
+    /// P: level below × this level.
+    prolongator: CsrMatrix,
+    /// R = Pᵀ.
+    restrictor: CsrMatrix,
+    /// A_c = R A P, this level's operator.
+    matrix: SparseMatrix,
+}
+
+/// The hierarchy of one pressure matrix.
+pub struct Multigrid {
+    levels: Vec<Level>,
+    coarsest: DenseLu,
+    sweeps: usize,
+}
+
+/// Power iterations for the spectral radius of D⁻¹A.
+const POWER_ITERATIONS: usize = 8;
+
+/// The Jacobi weights ω / aᵢᵢ with ω = 4 / (3 λ), λ the spectral radius of D⁻¹A estimated by
+/// `POWER_ITERATIONS` power iterations from a fixed start (so the same bits on every run), and 1.1×
+/// that, the estimate coming from below. Gershgorin's bound maxᵢ Σⱼ |aᵢⱼ| / |aᵢᵢ| is 2 on the finest level
+/// and close to λ there, but the Galerkin operators above have positive off-diagonals that make the bound
+/// several times λ: too small an ω, and coarse levels that hardly smooth.
+fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
+    let n = a.rows();
+    let inverse_diagonal: Vec<f64> = a
+        .diagonal
+        .par_iter()
+        .map(|&d| if d != 0.0 { 1.0 / d } else { 0.0 })
+        .collect();
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| 1.0 + 0.5 * ((i as f64) * 0.618_033_988_75).fract())
+        .collect();
+    let mut av = vec![0.0; n];
+    let mut lambda = 0.0;
+    for _ in 0..POWER_ITERATIONS {
+        a.multiply(&v, &mut av);
+        av.par_iter_mut()
+            .zip(&inverse_diagonal)
+            .for_each(|(x, d)| *x *= d);
+        let norm = dot(&av, &av).sqrt();
+        let v_norm = dot(&v, &v).sqrt();
+        if norm == 0.0 || v_norm == 0.0 {
+            break;
+        }
+        lambda = norm / v_norm;
+        v.par_iter_mut().zip(&av).for_each(|(x, y)| *x = y / norm);
+    }
+    let lambda = 1.1 * lambda;
+    let omega = if lambda > 0.0 {
+        4.0 / (3.0 * lambda)
+    } else {
+        1.0
+    };
+    let weights = inverse_diagonal.par_iter().map(|d| omega * d).collect();
+    (omega, weights)
+}
+
+impl Multigrid {
+    /// The hierarchy of `a`, whose row i is the unknown at `points[i]`.
+    pub fn build(a: &SparseMatrix, points: &[Vector2<f64>], settings: &MultigridSettings) -> Self {
+        assert_eq!(points.len(), a.rows(), "one point per unknown");
+        let mut levels: Vec<Level> = Vec::new();
+        let mut points = points.to_vec();
+        let mut cell = settings.first_cell;
+        loop {
+            let current = levels.last().map_or(a, |l| &l.matrix);
+            let n = current.rows();
+            if n <= settings.coarsest_size || levels.len() >= 16 {
+                break;
+            }
+            let aggregates = aggregate_by_cells(&points, cell);
+            cell *= settings.coarsening;
+            let coarse = aggregates.count();
+            if coarse as f64 > 0.8 * n as f64 {
+                // Too few unknowns per cell to coarsen here (a thin film): grow the cells and retry.
+                continue;
+            }
+            let (omega, smoother_weight) = jacobi_weights(current);
+            let prolongator = sparse_product::smoothed_prolongator(
+                current,
+                &aggregates.aggregate_of,
+                coarse,
+                omega,
+            );
+            let restrictor = prolongator.transpose();
+            let ap = sparse_product::multiply(CsrMatrix::of_square(current), prolongator.view());
+            let matrix = sparse_product::multiply(restrictor.view(), ap.view()).into_square();
+            levels.push(Level {
+                smoother_weight,
+                prolongator,
+                restrictor,
+                matrix,
+            });
+            points = aggregates.centroid;
+        }
+        let coarsest = DenseLu::factor(levels.last().map_or(a, |l| &l.matrix));
+        Self {
+            levels,
+            coarsest,
+            sweeps: settings.sweeps,
+        }
+    }
+
+    /// Number of levels, the finest and the coarsest included.
+    pub fn level_count(&self) -> usize {
+        self.levels.len() + 1
+    }
+
+    /// Unknowns of each level, finest first.
+    pub fn level_sizes(&self, fine: &SparseMatrix) -> Vec<usize> {
+        std::iter::once(fine.rows())
+            .chain(self.levels.iter().map(|l| l.matrix.rows()))
+            .collect()
+    }
+
+    /// Σ non-zeros of all levels / non-zeros of the finest: the memory and work of a cycle relative to
+    /// a product with the finest matrix.
+    pub fn operator_complexity(&self, fine: &SparseMatrix) -> f64 {
+        let coarse: usize = self.levels.iter().map(|l| l.matrix.non_zeros()).sum();
+        (fine.non_zeros() + coarse) as f64 / fine.non_zeros().max(1) as f64
+    }
+
+    /// z = M⁻¹ r: one V-cycle on A z = r from z = 0, `fine` being the matrix the hierarchy was built on.
+    pub fn apply(&self, fine: &SparseMatrix, r: &[f64], z: &mut [f64]) {
+        self.cycle(0, fine, r, z);
+    }
+
+    fn cycle(&self, level: usize, a: &SparseMatrix, b: &[f64], x: &mut [f64]) {
+        let Some(next) = self.levels.get(level) else {
+            self.coarsest.solve(b, x);
+            return;
+        };
+        let n = b.len();
+        let w = &next.smoother_weight;
+        // First sweep from x = 0: x = ω D⁻¹ b.
+        x.par_iter_mut()
+            .zip(b)
+            .zip(w)
+            .for_each(|((xi, bi), wi)| *xi = wi * bi);
+        let mut residual = vec![0.0; n];
+        for _ in 1..self.sweeps {
+            residual_of(a, b, x, &mut residual);
+            add_weighted(x, w, &residual);
+        }
+        residual_of(a, b, x, &mut residual);
+        let mut coarse_b = vec![0.0; next.matrix.rows()];
+        next.restrictor.multiply(&residual, &mut coarse_b);
+        let mut coarse_x = vec![0.0; next.matrix.rows()];
+        self.cycle(level + 1, &next.matrix, &coarse_b, &mut coarse_x);
+        next.prolongator.multiply_add(&coarse_x, x);
+        for _ in 0..self.sweeps {
+            residual_of(a, b, x, &mut residual);
+            add_weighted(x, w, &residual);
+        }
+    }
+}
+
+/// r = b − A x.
+fn residual_of(a: &SparseMatrix, b: &[f64], x: &[f64], r: &mut [f64]) {
+    a.multiply(x, r);
+    r.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
+}
+
+/// x += w ∘ r.
+fn add_weighted(x: &mut [f64], w: &[f64], r: &[f64]) {
+    x.par_iter_mut()
+        .zip(w)
+        .zip(r)
+        .for_each(|((xi, wi), ri)| *xi += wi * ri);
+}

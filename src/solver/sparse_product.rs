@@ -1,0 +1,301 @@
+//! Rectangular CSR matrices and the sparse products the multigrid set-up needs: C = A B row by row
+//! (Gustavson 1978, ACM TOMS 4:250, the row-wise sparse accumulator), and the transpose.
+//!
+//! Each row of C is accumulated in the order of A's row and B's rows, so its sums do not depend on how
+//! the rows are shared among threads: the product is the same bits with any thread count.
+
+use super::sparse_matrix::SparseMatrix;
+use rayon::prelude::*;
+
+/// Rows of C computed by one task: enough work to outweigh the scheduling of a task.
+const ROWS_PER_TASK: usize = 256;
+
+/// A matrix in compressed sparse rows, not necessarily square; columns sorted within each row.
+#[derive(Clone, Debug, Default)]
+pub struct CsrMatrix {
+    pub row_start: Vec<usize>,
+    pub column: Vec<u32>,
+    pub value: Vec<f64>,
+    pub column_count: usize,
+}
+
+impl CsrMatrix {
+    pub fn rows(&self) -> usize {
+        self.row_start.len().saturating_sub(1)
+    }
+
+    pub fn non_zeros(&self) -> usize {
+        self.value.len()
+    }
+
+    /// The square matrix's entries as a CSR view (the diagonal is not needed by the products).
+    pub fn of_square(a: &SparseMatrix) -> CsrView<'_> {
+        CsrView {
+            row_start: &a.row_start,
+            column: &a.column,
+            value: &a.value,
+            column_count: a.rows(),
+        }
+    }
+
+    pub fn view(&self) -> CsrView<'_> {
+        CsrView {
+            row_start: &self.row_start,
+            column: &self.column,
+            value: &self.value,
+            column_count: self.column_count,
+        }
+    }
+
+    /// y = M x (y has one entry per row), rows summed in stored order.
+    pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        self.view().multiply(x, y);
+    }
+
+    /// y += M x.
+    pub fn multiply_add(&self, x: &[f64], y: &mut [f64]) {
+        let v = self.view();
+        y.par_chunks_mut(ROWS_PER_TASK)
+            .enumerate()
+            .for_each(|(chunk, out)| {
+                for (offset, yi) in out.iter_mut().enumerate() {
+                    *yi += v.row_dot(chunk * ROWS_PER_TASK + offset, x);
+                }
+            });
+    }
+
+    /// The square matrix with these entries, its diagonal read off the rows (0 where a row has none).
+    pub fn into_square(self) -> SparseMatrix {
+        let n = self.rows();
+        debug_assert_eq!(n, self.column_count);
+        let diagonal = (0..n)
+            .map(|i| {
+                let (s, e) = (self.row_start[i], self.row_start[i + 1]);
+                self.column[s..e]
+                    .iter()
+                    .position(|&c| c as usize == i)
+                    .map_or(0.0, |k| self.value[s + k])
+            })
+            .collect();
+        SparseMatrix {
+            row_start: self.row_start,
+            column: self.column,
+            value: self.value,
+            diagonal,
+        }
+    }
+
+    /// Mᵀ, by a counting sort on the columns: row j of Mᵀ lists the rows of M in increasing order.
+    pub fn transpose(&self) -> CsrMatrix {
+        let mut row_start = vec![0usize; self.column_count + 1];
+        for &c in &self.column {
+            row_start[c as usize + 1] += 1;
+        }
+        for j in 0..self.column_count {
+            row_start[j + 1] += row_start[j];
+        }
+        let mut next = row_start.clone();
+        let mut column = vec![0u32; self.non_zeros()];
+        let mut value = vec![0.0; self.non_zeros()];
+        for i in 0..self.rows() {
+            for k in self.row_start[i]..self.row_start[i + 1] {
+                let j = self.column[k] as usize;
+                column[next[j]] = i as u32;
+                value[next[j]] = self.value[k];
+                next[j] += 1;
+            }
+        }
+        CsrMatrix {
+            row_start,
+            column,
+            value,
+            column_count: self.rows(),
+        }
+    }
+}
+
+/// Borrowed rows of a CSR matrix.
+#[derive(Clone, Copy)]
+pub struct CsrView<'a> {
+    pub row_start: &'a [usize],
+    pub column: &'a [u32],
+    pub value: &'a [f64],
+    pub column_count: usize,
+}
+
+impl CsrView<'_> {
+    pub fn rows(&self) -> usize {
+        self.row_start.len().saturating_sub(1)
+    }
+
+    fn row_dot(&self, row: usize, x: &[f64]) -> f64 {
+        let (s, e) = (self.row_start[row], self.row_start[row + 1]);
+        let mut sum = 0.0;
+        for (&c, &v) in self.column[s..e].iter().zip(&self.value[s..e]) {
+            sum += v * x[c as usize];
+        }
+        sum
+    }
+
+    /// y = M x.
+    pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        y.par_chunks_mut(ROWS_PER_TASK)
+            .enumerate()
+            .for_each(|(chunk, out)| {
+                for (offset, yi) in out.iter_mut().enumerate() {
+                    *yi = self.row_dot(chunk * ROWS_PER_TASK + offset, x);
+                }
+            });
+    }
+}
+
+/// Collects one row of a product: the value of each column met, in the order the columns are met.
+struct RowAccumulator {
+    /// Position of column j in `columns`, or `u32::MAX`.
+    slot: Vec<u32>,
+    columns: Vec<u32>,
+    values: Vec<f64>,
+}
+
+impl RowAccumulator {
+    fn new(column_count: usize) -> Self {
+        Self {
+            slot: vec![u32::MAX; column_count],
+            columns: Vec::new(),
+            values: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, column: u32, value: f64) {
+        let slot = &mut self.slot[column as usize];
+        if *slot == u32::MAX {
+            *slot = self.columns.len() as u32;
+            self.columns.push(column);
+            self.values.push(value);
+        } else {
+            self.values[*slot as usize] += value;
+        }
+    }
+
+    /// Appends the row, columns sorted, to `columns` / `values`, and clears the accumulator.
+    fn drain_into(&mut self, columns: &mut Vec<u32>, values: &mut Vec<f64>) {
+        let start = columns.len();
+        columns.extend_from_slice(&self.columns);
+        values.extend_from_slice(&self.values);
+        for &c in &self.columns {
+            self.slot[c as usize] = u32::MAX;
+        }
+        self.columns.clear();
+        self.values.clear();
+        sort_row(&mut columns[start..], &mut values[start..]);
+    }
+}
+
+/// Sorts one row's entries by column (insertion sort: rows hold a few dozen entries, often nearly in
+/// order already).
+fn sort_row(columns: &mut [u32], values: &mut [f64]) {
+    for k in 1..columns.len() {
+        let (c, v) = (columns[k], values[k]);
+        let mut at = k;
+        while at > 0 && columns[at - 1] > c {
+            columns[at] = columns[at - 1];
+            values[at] = values[at - 1];
+            at -= 1;
+        }
+        columns[at] = c;
+        values[at] = v;
+    }
+}
+
+/// C = A B. Row i of C is Σₖ aᵢₖ (row k of B), accumulated over A's row in its stored order and over
+/// each row of B in its stored order.
+pub fn multiply(a: CsrView, b: CsrView) -> CsrMatrix {
+    assert_eq!(a.column_count, b.rows(), "inner dimensions");
+    let rows = a.rows();
+    let chunks: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)> = (0..rows.div_ceil(ROWS_PER_TASK))
+        .into_par_iter()
+        .map(|chunk| {
+            let lo = chunk * ROWS_PER_TASK;
+            let hi = (lo + ROWS_PER_TASK).min(rows);
+            let mut accumulator = RowAccumulator::new(b.column_count);
+            let mut lengths = Vec::with_capacity(hi - lo);
+            let mut columns = Vec::new();
+            let mut values = Vec::new();
+            for i in lo..hi {
+                let before = columns.len();
+                for k in a.row_start[i]..a.row_start[i + 1] {
+                    let (row, factor) = (a.column[k] as usize, a.value[k]);
+                    for l in b.row_start[row]..b.row_start[row + 1] {
+                        accumulator.add(b.column[l], factor * b.value[l]);
+                    }
+                }
+                accumulator.drain_into(&mut columns, &mut values);
+                lengths.push(columns.len() - before);
+            }
+            (lengths, columns, values)
+        })
+        .collect();
+    concatenate_rows(chunks, b.column_count)
+}
+
+/// P = (I − ω D⁻¹ A) P₀ for the piecewise-constant P₀ of `aggregate_of` (one 1 per row, in the column of
+/// the row's aggregate): row i of P is e_{agg(i)} − (ω / aᵢᵢ) Σₖ aᵢₖ e_{agg(k)}, accumulated in A's row
+/// order (Vaněk, Mandel & Brezina 1996, eq. 3.3).
+pub fn smoothed_prolongator(
+    a: &SparseMatrix,
+    aggregate_of: &[u32],
+    aggregates: usize,
+    omega: f64,
+) -> CsrMatrix {
+    let rows = a.rows();
+    let chunks: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)> = (0..rows.div_ceil(ROWS_PER_TASK))
+        .into_par_iter()
+        .map(|chunk| {
+            let lo = chunk * ROWS_PER_TASK;
+            let hi = (lo + ROWS_PER_TASK).min(rows);
+            let mut accumulator = RowAccumulator::new(aggregates);
+            let mut lengths = Vec::with_capacity(hi - lo);
+            let mut columns = Vec::new();
+            let mut values = Vec::new();
+            for i in lo..hi {
+                let before = columns.len();
+                let d = a.diagonal[i];
+                let scale = if d != 0.0 { omega / d } else { 0.0 };
+                accumulator.add(aggregate_of[i], 1.0);
+                for k in a.row_start[i]..a.row_start[i + 1] {
+                    accumulator.add(aggregate_of[a.column[k] as usize], -scale * a.value[k]);
+                }
+                accumulator.drain_into(&mut columns, &mut values);
+                lengths.push(columns.len() - before);
+            }
+            (lengths, columns, values)
+        })
+        .collect();
+    concatenate_rows(chunks, aggregates)
+}
+
+/// The rows of consecutive chunks as one matrix.
+fn concatenate_rows(
+    chunks: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)>,
+    column_count: usize,
+) -> CsrMatrix {
+    let rows: usize = chunks.iter().map(|c| c.0.len()).sum();
+    let non_zeros: usize = chunks.iter().map(|c| c.1.len()).sum();
+    let mut m = CsrMatrix {
+        row_start: Vec::with_capacity(rows + 1),
+        column: Vec::with_capacity(non_zeros),
+        value: Vec::with_capacity(non_zeros),
+        column_count,
+    };
+    m.row_start.push(0);
+    for (lengths, columns, values) in chunks {
+        let mut offset = *m.row_start.last().expect("row_start begins with 0");
+        for l in lengths {
+            offset += l;
+            m.row_start.push(offset);
+        }
+        m.column.extend(columns);
+        m.value.extend(values);
+    }
+    m
+}
