@@ -125,7 +125,9 @@ pub struct Numerics {
     /// penetration moved by 1e-7 m, the still tank's pressure error stayed at 4.9e-5 and the sloshing
     /// tank's spurious energy did not grow, with 16–40 % fewer iterations; docs/benchmarks.md).
     pub ppe_tolerance: f64,
-    /// Preconditioner of the pressure solve: `ilu0`, `multigrid` or `jacobi` (default `ilu0`).
+    /// Preconditioner of the pressure solve: `multigrid`, `ilu0` or `jacobi` (default `multigrid`: on the
+    /// Greenhow & Lin pressure system 6 / 7 / 7 iterations at dx 10 / 5 / 2.5 mm against ILU(0)'s
+    /// 24 / 37 / 59, 1.3–1.5 µs per unknown for set-up and solve at every spacing; docs/benchmarks.md).
     pub preconditioner: PreconditionerChoice,
     /// Side of the multigrid's finest aggregation cells, in particle spacings (default 4: about 16
     /// unknowns per aggregate, the size of a particle with its kernel neighbours).
@@ -198,7 +200,7 @@ impl Default for Numerics {
             dt_max: 2e-3,
             sync_interval: 1e-3,
             ppe_tolerance: 1e-5,
-            preconditioner: PreconditionerChoice::Ilu0,
+            preconditioner: PreconditionerChoice::Multigrid,
             multigrid_cell: 4.0,
             multigrid_sweeps: 1,
             ilu_blocks: 4,

@@ -7,7 +7,7 @@
 //! - tentative prolongator P₀: 1 where unknown i is in aggregate J (the constant, the near-null space of
 //!   a Laplacian with Neumann walls);
 //! - prolongator P = (I − ω D⁻¹ A) P₀, one damped-Jacobi smoothing of P₀, ω = 4 / (3 λ), λ the
-//!   spectral radius of D⁻¹A (power iterations);
+//!   spectral radius of D⁻¹A (power iterations), its small entries dropped;
 //! - restriction R = Pᵀ and the Galerkin coarse operator A_c = R A P (`sparse_product`);
 //! - on the coarsest level, a dense LU (`dense_lu`).
 //!
@@ -60,6 +60,12 @@ pub struct Multigrid {
     coarsest: DenseLu,
     sweeps: usize,
 }
+
+/// Entries of a prolongator row below this fraction of its largest are dropped (the row rescaled to
+/// keep its sum): on the Greenhow & Lin pressure system the set-up fell from 13.8 to 9.1 ms at dx 5 mm
+/// and from 49.6 to 32.4 ms at 2.5 mm with the same iterations (6–7 and 7–8; 0.1 and 0.2 were no faster
+/// and took up to 10), examples/pressure_solvers.rs.
+const PROLONGATOR_TRUNCATION: f64 = 0.05;
 
 /// Power iterations for the spectral radius of D⁻¹A.
 const POWER_ITERATIONS: usize = 8;
@@ -130,6 +136,7 @@ impl Multigrid {
                 &aggregates.aggregate_of,
                 coarse,
                 omega,
+                PROLONGATOR_TRUNCATION,
             );
             let restrictor = prolongator.transpose();
             let ap = sparse_product::multiply(CsrMatrix::of_square(current), prolongator.view());

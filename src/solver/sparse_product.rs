@@ -246,6 +246,7 @@ pub fn smoothed_prolongator(
     aggregate_of: &[u32],
     aggregates: usize,
     omega: f64,
+    truncation: f64,
 ) -> CsrMatrix {
     let rows = a.rows();
     let chunks: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)> = (0..rows.div_ceil(ROWS_PER_TASK))
@@ -266,12 +267,38 @@ pub fn smoothed_prolongator(
                     accumulator.add(aggregate_of[a.column[k] as usize], -scale * a.value[k]);
                 }
                 accumulator.drain_into(&mut columns, &mut values);
+                truncate_row(&mut columns, &mut values, before, truncation);
                 lengths.push(columns.len() - before);
             }
             (lengths, columns, values)
         })
         .collect();
     concatenate_rows(chunks, aggregates)
+}
+
+/// Drops the entries of the row starting at `start` smaller than `truncation` × its largest and
+/// rescales the rest to keep the row sum (so P still carries the constant exactly).
+fn truncate_row(columns: &mut Vec<u32>, values: &mut Vec<f64>, start: usize, truncation: f64) {
+    if truncation <= 0.0 {
+        return;
+    }
+    let largest = values[start..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let sum: f64 = values[start..].iter().sum();
+    let mut kept = start;
+    for k in start..values.len() {
+        if values[k].abs() >= truncation * largest {
+            columns[kept] = columns[k];
+            values[kept] = values[k];
+            kept += 1;
+        }
+    }
+    columns.truncate(kept);
+    values.truncate(kept);
+    let kept_sum: f64 = values[start..].iter().sum();
+    if kept_sum != 0.0 {
+        let scale = sum / kept_sum;
+        values[start..].iter_mut().for_each(|v| *v *= scale);
+    }
 }
 
 /// The rows of consecutive chunks as one matrix.

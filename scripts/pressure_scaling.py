@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""The pressure solve against resolution (issue 15): writes the section "Pressure solve against resolution"
+of docs/benchmarks.md.
+
+    .venv/bin/python scripts/pressure_scaling.py --baseline /path/to/plunge-118c9e7   # about 40 min
+    .venv/bin/python scripts/pressure_scaling.py --cached                             # rewrite from out/
+
+1. The pressure system of the Greenhow & Lin entry 5 ms after contact at dx = 10 / 5 / 2.5 mm, solved cold
+   with each preconditioner (`examples/pressure_solvers.rs`): set-up, iterations, solve time.
+2. The Greenhow & Lin entry (0.13 s) at dx = 10 / 5 / 2.5 mm with the multigrid (the default) and with
+   ILU(0), 2 solver threads, one run at a time: PPE iterations per step, wall time, ns per particle-step,
+   peak memory, and the largest difference of the penetration and of the wall loads between the two.
+3. The reference drop (scenes/seed_rho500.toml) to t = 0.5 s (contact at 0.32 s) at the same spacings:
+   PPE iterations per step.
+4. The reference run (seed_rho500, dx 5 mm, 1 s, 2 threads) with the baseline binary and with this one,
+   back to back.
+
+Runs go to out/benchmarks/<name>/ and are reused while made by the same binary (scripts/benchmarks.py's
+cache); --fresh reruns them.
+"""
+
+import argparse
+import csv
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import benchmarks  # noqa: E402
+from report_sections import replace_section  # noqa: E402
+
+ROOT = benchmarks.ROOT
+OUT = benchmarks.OUT
+TITLE = "## Pressure solve against resolution"
+SPACINGS_MM = [10.0, 5.0, 2.5]
+THREADS = 2
+PRECONDITIONERS = ["multigrid", "ilu0"]
+benchmarks.CASES["reference_entry"] = ("scenes/seed_rho500.toml", ["run.t_end=0.5", "run.picture_times=[]"])
+
+
+def columns(record):
+    with open(OUT / record["name"] / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in ("t", "penetration", "wall_left_force", "wall_right_force")}
+
+
+def largest_differences(a, b):
+    """Largest |Δ penetration| (m) and largest |Δ wall load| relative to the load (over both walls)."""
+    ca, cb = columns(a), columns(b)
+    n = min(len(ca["t"]), len(cb["t"]))
+    pen = max(abs(ca["penetration"][k] - cb["penetration"][k]) for k in range(n))
+    wall = max(abs(ca[w][k] - cb[w][k]) / max(abs(ca[w][k]), 1.0)
+               for w in ("wall_left_force", "wall_right_force") for k in range(1, n))
+    return pen, wall
+
+
+def matrix_table(fresh):
+    cache = OUT / "pressure_solvers.md"
+    if fresh or not cache.is_file():
+        subprocess.run(["cargo", "build", "--release", "--example", "pressure_solvers"], cwd=ROOT, check=True)
+        table = subprocess.run([str(ROOT / "target" / "release" / "examples" / "pressure_solvers"),
+                                "--threads", str(THREADS)], cwd=ROOT, check=True, capture_output=True,
+                               text=True).stdout
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                                text=True).stdout.strip()
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        cache.write_text(f"<!-- commit {commit}, {time.strftime('%Y-%m-%d')} -->\n" + table)
+    body = cache.read_text().rstrip("\n").split("\n")
+    return body[0].removeprefix("<!-- ").removesuffix(" -->"), body[1:]
+
+
+def row(rec, digest):
+    s = rec["summary"]
+    return (f"{s.get('total_particles', '–')} | {s.get('steps', '–')} | {benchmarks.fmt(s.get('ppe_iterations_mean'), '.1f')}"
+            f" | {rec['wall_s']:.1f} | {benchmarks.fmt(s.get('ns_per_particle_step'), '.0f')} | {rec['peak_mb']:.0f}"
+            + ("" if rec["exit"] == 0 else f" (exit {rec['exit']})") + benchmarks.made_by(rec, digest))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
+    ap.add_argument("--baseline", type=Path, help="plunge binary of the baseline commit (118c9e7)")
+    ap.add_argument("--baseline-name", default="118c9e7")
+    ap.add_argument("--fresh", action="store_true")
+    ap.add_argument("--cached", action="store_true", help="only rewrite the section from the cached runs")
+    ap.add_argument("--report", type=Path, default=ROOT / "docs" / "benchmarks.md")
+    args = ap.parse_args()
+    digest = benchmarks.binary_digest(args.plunge)
+
+    def run(name, case, dx, extra, binary=args.plunge, binary_digest=digest):
+        if args.cached:
+            import json
+            path = OUT / name / "record.json"
+            return json.loads(path.read_text()) if path.is_file() else None
+        print(f"running {name}", flush=True)
+        return benchmarks.run_one(binary, binary_digest, name, case, dx, extra, THREADS, args.fresh)
+
+    stamp, matrix = matrix_table(args.fresh and not args.cached)
+    lines = [TITLE, "",
+             "Made by `scripts/pressure_scaling.py`. 2 solver threads, one run at a time on the shared 2-core "
+             "machine (wall times indicative; iterations and steps exact). Default tolerance 1e-5.", "",
+             f"### The pressure system alone ({stamp})", "",
+             "The Greenhow & Lin entry 5 ms after contact, the free surface where ∇·r < 1.5, a divergence source "
+             "of the size a step sees; BiCGSTAB from x = 0 (`cargo run --release --example pressure_solvers`, the "
+             "fastest of 3). Operator complexity: non-zeros of all levels over those of the finest.", "",
+             *matrix, "",
+             "### Greenhow & Lin (0.13 s), multigrid against ILU(0)", "",
+             "dx [mm] | preconditioner | particles | steps | PPE iterations/step | wall time [s] | "
+             "ns/particle-step | peak memory [MB]", "--- | --- | --- | --- | --- | --- | --- | ---"]
+    pairs = {}
+    for dx in SPACINGS_MM:
+        for pc in PRECONDITIONERS:
+            rec = run(f"scaling_gl_dx{dx:g}_{pc}", "greenhow_lin", dx, [f'numerics.preconditioner="{pc}"'])
+            if rec:
+                pairs.setdefault(dx, {})[pc] = rec
+                lines.append(f"{dx:g} | {pc} | " + row(rec, digest))
+    lines += ["", "Largest difference between the two runs (the solver's tolerance, not a change of method):", "",
+              "dx [mm] | penetration [mm] | wall load [% of the load]", "--- | --- | ---"]
+    for dx, p in pairs.items():
+        if len(p) == 2 and all(r["exit"] == 0 for r in p.values()):
+            pen, wall = largest_differences(p["ilu0"], p["multigrid"])
+            lines.append(f"{dx:g} | {pen * 1e3:.4f} | {100 * wall:.3f}")
+    lines += ["", "### Reference drop to t = 0.5 s (entry at 0.32 s), multigrid", "",
+              "dx [mm] | particles | steps | PPE iterations/step | wall time [s] | ns/particle-step | "
+              "peak memory [MB]", "--- | --- | --- | --- | --- | --- | ---"]
+    for dx in SPACINGS_MM:
+        rec = run(f"scaling_reference_entry_dx{dx:g}", "reference_entry", dx, [])
+        if rec:
+            lines.append(f"{dx:g} | " + row(rec, digest))
+    lines += ["", f"### The reference run against {args.baseline_name}, back to back", "",
+              "binary | particles | steps | PPE iterations/step | wall time [s] | ns/particle-step | "
+              "peak memory [MB]", "--- | --- | --- | --- | --- | --- | ---"]
+    if args.baseline or args.cached:
+        base_digest = benchmarks.binary_digest(args.baseline) if args.baseline else None
+        base = run(f"scaling_reference_{args.baseline_name}", "reference", 5.0, [],
+                   binary=args.baseline, binary_digest=base_digest)
+        new = run("scaling_reference_new", "reference", 5.0, [])
+        if base:
+            lines.append(f"{args.baseline_name} | " + row(base, base["binary"]))
+        if new:
+            lines.append("this commit | " + row(new, digest))
+        if base and new:
+            lines += ["", f"Wall time ratio {new['wall_s'] / base['wall_s']:.2f} (this commit / {args.baseline_name})."]
+    lines.append("")
+    replace_section(args.report, TITLE, lines)
+    print(f"wrote the section of {args.report}")
+
+
+if __name__ == "__main__":
+    main()
