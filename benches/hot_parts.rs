@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the hot parts of a step, on the reference basin at dx = 5 mm (1 m × 0.3 m of
 //! water, about 12 000 fluid particles, the cylinder at first contact moving down at 2.955 m/s):
-//! neighbour search, pressure Poisson assembly, pressure solve (ILU(0)-BiCGSTAB to 1e-6, cold start),
+//! neighbour search, pressure Poisson assembly, pressure solve (ILU(0)- and multigrid-BiCGSTAB to 1e-6,
+//! cold start),
 //! and one whole step of the free-body case.
 //!
 //!     cargo bench --bench hot_parts
@@ -9,37 +10,22 @@
 //! (`valgrind --tool=callgrind`), see docs/benchmarks.md.
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use plunge::solver::bicgstab;
+use plunge::solver::multigrid::MultigridSettings;
 use plunge::solver::neighbour_search::{build_neighbour_lists, CellGrid};
-use plunge::solver::preconditioner::Preconditioner;
-use plunge::solver::preconditioner::PreconditionerChoice;
-use plunge::step::pressure::assembly::{assemble, PoissonInputs};
-use plunge::{Scene, Simulation};
+use plunge::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
+use plunge::step::pressure::assembly::assemble;
+use plunge::step::pressure::entry_sample::entry_sample;
 use std::hint::black_box;
 
-fn reference_at_contact() -> Simulation {
-    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
-    let overrides = [
-        "numerics.dx=0.005".to_string(),
-        "numerics.threads=1".to_string(),
-    ];
-    let scene = Scene::from_toml_with_overrides(text, &overrides).expect("scene");
-    let mut sim = Simulation::new(scene).expect("simulation");
-    // A few milliseconds into the entry: a wetted body, a moving free surface.
-    sim.advance_to(0.005).expect("advance");
-    sim
-}
-
 fn hot_parts(c: &mut Criterion) {
-    let sim = reference_at_contact();
+    // A few milliseconds into the entry: a wetted body, a moving free surface.
+    let sample = entry_sample(0.005, 1);
+    let sim = &sample.simulation;
     let particles = sim.particles();
     let positions = particles.position.clone();
     let nf = particles.fluid_count;
     let n = particles.len();
     let kernels = sim.kernels().clone();
-    let dx = sim.scene().numerics.dx;
-    let volume = dx * dx;
-    let rho0 = sim.scene().fluid.density;
-    let h = sim.smoothing_length();
 
     let search = |positions: &[nalgebra::Vector2<f64>]| {
         let grid = CellGrid::build(positions, kernels.search_radius());
@@ -51,47 +37,13 @@ fn hot_parts(c: &mut Criterion) {
         b.iter(|| black_box(sim.in_pool(|| search(&positions))))
     });
 
-    let (fluid_nl, boundary_nl) = sim.in_pool(|| search(&positions));
-    // Free surface by ∇·r < 1.5, as the step decides it; a divergence source of the size a step sees.
-    let divergence_r: Vec<f64> = (0..nf)
-        .map(|i| {
-            fluid_nl
-                .of(i)
-                .iter()
-                .map(|nb| -volume * nb.r_ij.norm_squared() * nb.dw)
-                .sum()
-        })
-        .collect();
-    let dirichlet: Vec<bool> = divergence_r.iter().map(|&d| d < 1.5).collect();
-    let divergence: Vec<f64> = (0..nf)
-        .map(|i| 1e-2 * ((i * 7919) % 101) as f64 / 101.0)
-        .collect();
-    let density = vec![rho0; nf];
-    let zero = vec![0.0; nf];
-    let gradient = sim.state().pressure_gradient.clone();
-    let inputs = PoissonInputs {
-        fluid_count: nf,
-        particle_count: n,
-        fluid_neighbours: &fluid_nl,
-        boundary_neighbours: &boundary_nl,
-        dirichlet: &dirichlet,
-        divergence: &divergence,
-        density: &density,
-        rest_density: rho0,
-        volume,
-        eta_squared: 0.01 * h * h,
-        dt: 3e-4,
-        density_invariance: 0.0,
-        dirichlet_pressure: &zero,
-        previous_gradient: Some(&gradient),
-    };
+    let inputs = sample.inputs();
     c.bench_function("PPE assembly (dx 5 mm)", |b| {
         b.iter(|| black_box(sim.in_pool(|| assemble(&inputs))))
     });
 
-    let system = sim.in_pool(|| assemble(&inputs));
-    let g = nalgebra::Vector2::new(0.0, -9.81);
-    let rhs = system.right_hand_side(nf, rho0, true, |_| g);
+    let system = &sample.system;
+    let rhs = &sample.rhs;
     eprintln!(
         "PPE system: {} unknowns, {} non-zeros",
         system.rhs.len(),
@@ -105,7 +57,7 @@ fn hot_parts(c: &mut Criterion) {
                     let preconditioner =
                         Preconditioner::new(PreconditionerChoice::Ilu0, &system.matrix);
                     let report =
-                        bicgstab::solve(&system.matrix, &preconditioner, &rhs, &mut x, 1e-6, 2000);
+                        bicgstab::solve(&system.matrix, &preconditioner, rhs, &mut x, 1e-6, 2000);
                     assert!(report.converged);
                     black_box(report.iterations)
                 })
@@ -114,8 +66,48 @@ fn hot_parts(c: &mut Criterion) {
         )
     });
 
+    let layout = PreconditionerLayout {
+        class_of_row: &sample.class_of_row,
+        strips: sample.ilu_blocks,
+        points: &sample.points,
+        multigrid: MultigridSettings {
+            first_cell: sim.scene().numerics.multigrid_cell * sim.scene().numerics.dx,
+            coarsening: 3.0,
+            coarsest_size: 150,
+            sweeps: sim.scene().numerics.multigrid_sweeps,
+        },
+    };
+    c.bench_function(
+        "PPE solve, multigrid-BiCGSTAB to 1e-6, cold (dx 5 mm)",
+        |b| {
+            b.iter_batched(
+                || vec![0.0; rhs.len()],
+                |mut x| {
+                    sim.in_pool(|| {
+                        let preconditioner = Preconditioner::build(
+                            PreconditionerChoice::Multigrid,
+                            &system.matrix,
+                            &layout,
+                        );
+                        let report = bicgstab::solve(
+                            &system.matrix,
+                            &preconditioner,
+                            rhs,
+                            &mut x,
+                            1e-6,
+                            2000,
+                        );
+                        assert!(report.converged);
+                        black_box(report.iterations)
+                    })
+                },
+                BatchSize::LargeInput,
+            )
+        },
+    );
+
     let state = sim.state().clone();
-    let mut stepping = reference_at_contact();
+    let mut stepping = entry_sample(0.005, 1).simulation;
     let mut group = c.benchmark_group("step");
     group.sample_size(10);
     group.bench_function("one step, free body at entry (dx 5 mm)", |b| {

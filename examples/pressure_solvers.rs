@@ -4,15 +4,12 @@
 //!
 //!     cargo run --release --example pressure_solvers -- [dx ...] [--threads N] [--cell C] [--sweeps S]
 //!
-//! Prints one Markdown table (docs/benchmarks.md, "Pressure solve against resolution").
-use nalgebra::Vector2;
+//! Prints one Markdown table (docs/benchmarks.md, "Pressure solve against resolution"). With
+//! `PLUNGE_DUMP_SYSTEM=DIR` it also writes each system to DIR (Matrix Market and the right-hand side).
 use plunge::solver::bicgstab;
-use plunge::solver::block_ilu;
 use plunge::solver::multigrid::MultigridSettings;
-use plunge::solver::neighbour_search::{build_neighbour_lists, CellGrid};
 use plunge::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
-use plunge::step::pressure::assembly::{assemble, PoissonInputs};
-use plunge::{Scene, Simulation};
+use plunge::step::pressure::entry_sample::entry_sample;
 use std::time::Instant;
 
 /// Repetitions of each timing; the fastest is reported (a shared machine only ever adds time).
@@ -49,87 +46,12 @@ fn main() {
 }
 
 fn compare_at(dx: f64, threads: usize, cell: f64, sweeps: usize) {
-    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
-    let overrides = [
-        format!("numerics.dx={dx}"),
-        format!("numerics.threads={threads}"),
-    ];
-    let scene = Scene::from_toml_with_overrides(text, &overrides).expect("scene");
-    let mut sim = Simulation::new(scene).expect("simulation");
-    // The body touches the water at t = 0: 5 ms in, it is wetted and the surface moves.
-    sim.advance_to(0.005).expect("advance");
-    let particles = sim.particles();
-    let positions = particles.position.clone();
-    let nf = particles.fluid_count;
-    let n = particles.len();
-    let kernels = sim.kernels().clone();
-    let volume = dx * dx;
-    let rho0 = sim.scene().fluid.density;
-    let h = sim.smoothing_length();
-    let (fluid_nl, boundary_nl) = sim.in_pool(|| {
-        let grid = CellGrid::build(&positions, kernels.search_radius());
-        let fluid = build_neighbour_lists(&grid, &positions, 0..nf, |_| true, &kernels);
-        let boundary = build_neighbour_lists(&grid, &positions, nf..n, |j| j < nf, &kernels);
-        (fluid, boundary)
-    });
-    // The free surface as the step finds it (∇·r < 1.5), the divergence a step sees there.
-    let divergence_r: Vec<f64> = (0..nf)
-        .map(|i| {
-            fluid_nl
-                .of(i)
-                .iter()
-                .map(|nb| -volume * nb.r_ij.norm_squared() * nb.dw)
-                .sum()
-        })
-        .collect();
-    let dirichlet: Vec<bool> = divergence_r.iter().map(|&d| d < 1.5).collect();
-    let divergence: Vec<f64> = (0..nf)
-        .map(|i| 1e-2 * ((i * 7919) % 101) as f64 / 101.0)
-        .collect();
-    let density = vec![rho0; nf];
-    let zero = vec![0.0; nf];
-    let gradient = sim.state().pressure_gradient.clone();
-    let inputs = PoissonInputs {
-        fluid_count: nf,
-        particle_count: n,
-        fluid_neighbours: &fluid_nl,
-        boundary_neighbours: &boundary_nl,
-        dirichlet: &dirichlet,
-        divergence: &divergence,
-        density: &density,
-        rest_density: rho0,
-        volume,
-        eta_squared: 0.01 * h * h,
-        dt: 3e-4,
-        density_invariance: 0.0,
-        dirichlet_pressure: &zero,
-        previous_gradient: Some(&gradient),
-    };
-    let system = sim.in_pool(|| assemble(&inputs));
-    let g = Vector2::new(0.0, -9.81);
-    let rhs = system.right_hand_side(nf, rho0, true, |_| g);
-    let numerics = &sim.scene().numerics;
-    let width = sim.scene().basin.width;
-    let points: Vec<Vector2<f64>> = system
-        .particle_of
-        .iter()
-        .map(|&p| positions[p as usize])
-        .collect();
-    let class_of_row: Vec<u32> = points
-        .iter()
-        .map(|p| {
-            block_ilu::class_of(
-                p.x,
-                width,
-                numerics.ilu_blocks,
-                0.5 * kernels.search_radius(),
-            )
-        })
-        .collect();
+    let sample = entry_sample(dx, threads);
+    let system = &sample.system;
     let layout = PreconditionerLayout {
-        class_of_row: &class_of_row,
-        strips: numerics.ilu_blocks,
-        points: &points,
+        class_of_row: &sample.class_of_row,
+        strips: sample.ilu_blocks,
+        points: &sample.points,
         multigrid: MultigridSettings {
             first_cell: cell * dx,
             coarsening: 3.0,
@@ -137,24 +59,23 @@ fn compare_at(dx: f64, threads: usize, cell: f64, sweeps: usize) {
             sweeps,
         },
     };
-    let tolerance = numerics.ppe_tolerance;
     for choice in [PreconditionerChoice::Ilu0, PreconditionerChoice::Multigrid] {
         let (mut setup, mut solve) = (f64::INFINITY, f64::INFINITY);
         let mut iterations = 0;
         let mut levels = String::from("—");
         let mut complexity = String::from("—");
         for _ in 0..REPEATS {
-            sim.in_pool(|| {
+            sample.simulation.in_pool(|| {
                 let started = Instant::now();
                 let preconditioner = Preconditioner::build(choice, &system.matrix, &layout);
                 let built = Instant::now();
-                let mut x = vec![0.0; rhs.len()];
+                let mut x = vec![0.0; sample.rhs.len()];
                 let report = bicgstab::solve(
                     &system.matrix,
                     &preconditioner,
-                    &rhs,
+                    &sample.rhs,
                     &mut x,
-                    tolerance,
+                    sample.tolerance,
                     2000,
                 );
                 assert!(report.converged, "{choice:?} did not converge");
@@ -181,4 +102,30 @@ fn compare_at(dx: f64, threads: usize, cell: f64, sweeps: usize) {
             complexity
         );
     }
+    if let Some(folder) = std::env::var_os("PLUNGE_DUMP_SYSTEM") {
+        dump(&sample, std::path::Path::new(&folder), dx);
+    }
+}
+
+/// Writes the matrix (Matrix Market, coordinate real general, 1-based) and the right-hand side (one value
+/// per line) for solvers outside this crate (peers/amg_crates/).
+fn dump(
+    sample: &plunge::step::pressure::entry_sample::EntrySample,
+    folder: &std::path::Path,
+    dx: f64,
+) {
+    use std::fmt::Write as _;
+    let m = &sample.system.matrix;
+    let mut text = String::from("%%MatrixMarket matrix coordinate real general\n");
+    writeln!(text, "{} {} {}", m.rows(), m.rows(), m.non_zeros()).unwrap();
+    for i in 0..m.rows() {
+        for k in m.row_start[i]..m.row_start[i + 1] {
+            writeln!(text, "{} {} {:e}", i + 1, m.column[k] + 1, m.value[k]).unwrap();
+        }
+    }
+    std::fs::create_dir_all(folder).expect("dump folder");
+    let stem = format!("pressure_dx{}mm", dx * 1e3);
+    std::fs::write(folder.join(format!("{stem}.mtx")), text).expect("write the matrix");
+    let rhs: String = sample.rhs.iter().map(|v| format!("{v:e}\n")).collect();
+    std::fs::write(folder.join(format!("{stem}_rhs.txt")), rhs).expect("write the right-hand side");
 }

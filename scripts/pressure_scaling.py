@@ -82,6 +82,9 @@ def main():
     ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
     ap.add_argument("--baseline", type=Path, help="plunge binary of the baseline commit (118c9e7)")
     ap.add_argument("--baseline-name", default="118c9e7")
+    ap.add_argument("--ilu-plunge", type=Path,
+                    help="binary for the ILU(0) runs (default --plunge): an earlier build whose ILU(0) path is "
+                         "unchanged keeps its cached runs")
     ap.add_argument("--fresh", action="store_true")
     ap.add_argument("--cached", action="store_true", help="only rewrite the section from the cached runs")
     ap.add_argument("--report", type=Path, default=ROOT / "docs" / "benchmarks.md")
@@ -111,7 +114,9 @@ def main():
     pairs = {}
     for dx in SPACINGS_MM:
         for pc in PRECONDITIONERS:
-            rec = run(f"scaling_gl_dx{dx:g}_{pc}", "greenhow_lin", dx, [f'numerics.preconditioner="{pc}"'])
+            binary = args.ilu_plunge if pc == "ilu0" and args.ilu_plunge else args.plunge
+            rec = run(f"scaling_gl_dx{dx:g}_{pc}", "greenhow_lin", dx, [f'numerics.preconditioner="{pc}"'],
+                      binary=binary, binary_digest=benchmarks.binary_digest(binary))
             if rec:
                 pairs.setdefault(dx, {})[pc] = rec
                 lines.append(f"{dx:g} | {pc} | " + row(rec, digest))

@@ -264,3 +264,62 @@ fn the_multigrid_solution_is_the_same_bits_with_one_and_three_threads() {
     assert_eq!(i1, i3);
     assert!(x1.iter().zip(&x3).all(|(p, q)| p.to_bits() == q.to_bits()));
 }
+
+/// `sph_like_poisson` with the pressure matrix's two row scales: the interior rows times 10⁴ (a fluid
+/// row's diagonal Σⱼ aᵢⱼ at dx = 2.5 mm) and the bottom three rows replaced by the boundary particles'
+/// extrapolation, pᵢ − Σ_f w_f p_f / Σ_f w_f = 0 over the interior points within reach (diagonal 1).
+fn two_scale_poisson(n: usize) -> (SparseMatrix, Vec<Vector2<f64>>) {
+    let (base, points) = sph_like_poisson(n);
+    let mut m = SparseMatrix::default();
+    m.row_start.push(0);
+    for i in 0..base.rows() {
+        let (x, y) = (i % n, i / n);
+        if y < 3 {
+            // A virtual particle: the kernel-weighted mean of the fluid points within reach above it.
+            m.column.push(i as u32);
+            m.value.push(1.0);
+            let mut weights = Vec::new();
+            for fy in 3..6usize {
+                for dx in -2i64..=2 {
+                    let nx = x as i64 + dx;
+                    let r = (((fy - y) * (fy - y)) as f64 + (dx * dx) as f64).sqrt();
+                    if nx < 0 || nx >= n as i64 || r >= 3.2 {
+                        continue;
+                    }
+                    weights.push(((fy * n + nx as usize) as u32, (1.0 - r / 3.2).powi(2)));
+                }
+            }
+            let total: f64 = weights.iter().map(|w| w.1).sum();
+            for (c, w) in weights {
+                m.column.push(c);
+                m.value.push(-w / total);
+            }
+            m.diagonal.push(1.0);
+        } else {
+            for k in base.row_start[i]..base.row_start[i + 1] {
+                m.column.push(base.column[k]);
+                m.value.push(1e4 * base.value[k]);
+            }
+            m.diagonal.push(1e4 * base.diagonal[i]);
+        }
+        m.row_start.push(m.column.len());
+    }
+    (m, points)
+}
+
+#[test]
+fn multigrid_converges_with_rows_of_two_scales() {
+    // Converges with or without the finest level's row balance (10–11 iterations without): the step of
+    // the Greenhow & Lin entry where the unbalanced cycle diverged is tested on the real case in
+    // tests/physics_multigrid_fine_entry.rs.
+    for n in [32, 96] {
+        let (a, points) = two_scale_poisson(n);
+        let (multigrid, _) = solve_with(PreconditionerChoice::Multigrid, &a, &points, 2);
+        let (ilu, _) = solve_with(PreconditionerChoice::Ilu0, &a, &points, 2);
+        println!("n = {n}: multigrid {multigrid}, ILU(0) {ilu} iterations");
+        assert!(
+            multigrid <= 12,
+            "n = {n}: multigrid took {multigrid} iterations"
+        );
+    }
+}

@@ -8,7 +8,14 @@
 //!   a Laplacian with Neumann walls);
 //! - prolongator P = (I − ω D⁻¹ A) P₀, one damped-Jacobi smoothing of P₀, ω = 4 / (3 λ), λ the
 //!   spectral radius of D⁻¹A (power iterations), its small entries dropped;
-//! - restriction R = Pᵀ and the Galerkin coarse operator A_c = R A P (`sparse_product`);
+//! - restriction R = Pᵀ S and the Galerkin coarse operator A_c = R A P (`sparse_product`), S = 1 but
+//!   on the finest level's rows whose diagonal is below a tenth of the mean, which S scales up to a
+//!   tenth of the mean (`row_balance`). The pressure matrix's boundary rows (the Neumann condition, diagonal 1) and
+//!   fluid rows (diagonal Σⱼ aᵢⱼ, about 10⁴ at dx = 2.5 mm, growing as 1/dx) differ by that factor;
+//!   with R = Pᵀ a coarse row mixing both is a near-cancellation of fluid-sized entries: at dx = 2.5 mm
+//!   coarse diagonals came out at 10⁻⁴ of their rows (Gershgorin ratio 840) and the solve diverged in the
+//!   Greenhow & Lin entry at t = 7.8 ms. Scaling every row to a unit diagonal (R = Pᵀ D⁻¹ on every
+//!   level) gave negative coarse diagonals two levels up. The smoother and P are the same for A and S A;
 //! - on the coarsest level, a dense LU (`dense_lu`).
 //!
 //! The cycle smooths with damped Jacobi, x ← x + ω D⁻¹ (b − A x), before and after the coarse
@@ -16,7 +23,7 @@
 //! thread count, where Gauss–Seidel or ILU sweeps are sequential. The pressure matrix is an M-matrix
 //! (positive diagonal, non-positive off-diagonals, weakly diagonally dominant, strictly so next to the
 //! free surface), not symmetric because of the Neumann rows of the boundary particles: BiCGSTAB does not
-//! need a symmetric preconditioner, so R = Pᵀ serves.
+//! need a symmetric preconditioner, so R need not be Pᵀ.
 //!
 //! The number of cycles the Krylov method needs is close to independent of the resolution, where ILU(0)
 //! needs about twice the iterations for half the spacing (docs/benchmarks.md).
@@ -66,6 +73,28 @@ pub struct Multigrid {
 /// and from 49.6 to 32.4 ms at 2.5 mm with the same iterations (6–7 and 7–8; 0.1 and 0.2 were no faster
 /// and took up to 10), examples/pressure_solvers.rs.
 const PROLONGATOR_TRUNCATION: f64 = 0.05;
+
+/// The row scaling S of the finest level: rows whose diagonal is below `BALANCE_THRESHOLD` × the mean
+/// diagonal are scaled up to that, the others left alone.
+fn row_balance(a: &SparseMatrix) -> Vec<f64> {
+    let mean =
+        super::parallel::ordered_sum(a.rows(), |i| a.diagonal[i].abs()) / a.rows().max(1) as f64;
+    a.diagonal
+        .par_iter()
+        .map(|&d| {
+            if d.abs() > 0.0 && d.abs() < BALANCE_THRESHOLD * mean {
+                BALANCE_THRESHOLD * mean / d.abs()
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// See [`row_balance`]. Greenhow & Lin to 0.04 s at dx = 5 mm, PPE iterations per step: 9.4 with no
+/// scaling, 7.8 / 7.2 / 7.4 with the small rows raised to 0.3 / 0.1 / 0.03 × the mean, 17.6 with them
+/// raised to the mean itself; the step at t = 7.8 ms that diverged unscaled at dx = 2.5 mm took 7.6.
+const BALANCE_THRESHOLD: f64 = 0.1;
 
 /// Power iterations for the spectral radius of D⁻¹A.
 const POWER_ITERATIONS: usize = 8;
@@ -138,7 +167,14 @@ impl Multigrid {
                 omega,
                 PROLONGATOR_TRUNCATION,
             );
-            let restrictor = prolongator.transpose();
+            // R = Pᵀ S: the Galerkin operator of S A, the rows balanced (see the module doc).
+            let mut restrictor = prolongator.transpose();
+            if levels.is_empty() {
+                let balance = row_balance(current);
+                for (v, &c) in restrictor.value.iter_mut().zip(&restrictor.column) {
+                    *v *= balance[c as usize];
+                }
+            }
             let ap = sparse_product::multiply(CsrMatrix::of_square(current), prolongator.view());
             let matrix = sparse_product::multiply(restrictor.view(), ap.view()).into_square();
             levels.push(Level {

@@ -267,7 +267,13 @@ pub fn smoothed_prolongator(
                     accumulator.add(aggregate_of[a.column[k] as usize], -scale * a.value[k]);
                 }
                 accumulator.drain_into(&mut columns, &mut values);
-                truncate_row(&mut columns, &mut values, before, truncation);
+                truncate_row(
+                    &mut columns,
+                    &mut values,
+                    before,
+                    truncation,
+                    aggregate_of[i],
+                );
                 lengths.push(columns.len() - before);
             }
             (lengths, columns, values)
@@ -276,9 +282,16 @@ pub fn smoothed_prolongator(
     concatenate_rows(chunks, aggregates)
 }
 
-/// Drops the entries of the row starting at `start` smaller than `truncation` × its largest and
-/// rescales the rest to keep the row sum (so P still carries the constant exactly).
-fn truncate_row(columns: &mut Vec<u32>, values: &mut Vec<f64>, start: usize, truncation: f64) {
+/// Drops the entries of the row starting at `start` smaller than `truncation` × its largest, except the
+/// one in the row's own aggregate `own` (an aggregate whose column lost every entry would give the coarse
+/// operator a zero row), and rescales the rest to keep the row sum (so P still carries the constant).
+fn truncate_row(
+    columns: &mut Vec<u32>,
+    values: &mut Vec<f64>,
+    start: usize,
+    truncation: f64,
+    own: u32,
+) {
     if truncation <= 0.0 {
         return;
     }
@@ -286,7 +299,7 @@ fn truncate_row(columns: &mut Vec<u32>, values: &mut Vec<f64>, start: usize, tru
     let sum: f64 = values[start..].iter().sum();
     let mut kept = start;
     for k in start..values.len() {
-        if values[k].abs() >= truncation * largest {
+        if columns[k] == own || values[k].abs() >= truncation * largest {
             columns[kept] = columns[k];
             values[kept] = values[k];
             kept += 1;

@@ -52,6 +52,7 @@ pub struct PoissonInputs<'a> {
 }
 
 /// The assembled system, with the map between particles and unknowns.
+#[derive(Default)]
 pub struct PressureSystem {
     pub matrix: SparseMatrix,
     pub rhs: Vec<f64>,

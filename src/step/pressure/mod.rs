@@ -4,6 +4,7 @@
 pub mod assembly;
 pub mod body_load;
 pub mod boundary_rows;
+pub mod entry_sample;
 pub mod solve;
 
 use super::free_surface::SurfaceDetection;
