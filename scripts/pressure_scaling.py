@@ -46,9 +46,10 @@ def columns(record):
 
 
 def largest_differences(a, b):
-    """Largest |Δ penetration| (m) and largest |Δ wall load| relative to the load (over both walls)."""
+    """Largest |Δ penetration| (m) and largest |Δ wall load| relative to the load (over both walls), up to
+    t = 0.12 s (the window of the penetration's error against the experiment)."""
     ca, cb = columns(a), columns(b)
-    n = min(len(ca["t"]), len(cb["t"]))
+    n = min(len(ca["t"]), len(cb["t"]), sum(1 for t in ca["t"] if t <= 0.12 + 1e-9))
     pen = max(abs(ca["penetration"][k] - cb["penetration"][k]) for k in range(n))
     wall = max(abs(ca[w][k] - cb[w][k]) / max(abs(ca[w][k]), 1.0)
                for w in ("wall_left_force", "wall_right_force") for k in range(1, n))
@@ -107,8 +108,20 @@ def main():
              "The Greenhow & Lin entry 5 ms after contact, the free surface where ∇·r < 1.5, a divergence source "
              "of the size a step sees; BiCGSTAB from x = 0 (`cargo run --release --example pressure_solvers`, the "
              "fastest of 3). Operator complexity: non-zeros of all levels over those of the finest.", "",
-             *matrix, "",
-             "### Greenhow & Lin (0.13 s), multigrid against ILU(0)", "",
+             *matrix, ""]
+    crates = OUT.parent / "amg_crates" / "table.md"
+    lines += ["### Another crate's multigrid on the same systems", ""]
+    if crates.is_file():
+        lines += ["`peers/amg_crates/run.sh` (its own cargo project outside the workspace: the crate is not a "
+                  "dependency of plunge) dumps the three systems above and runs nalgebra-sparse-linalg's AMG "
+                  "(classical coarsening, Gauss–Seidel smoothing) as that crate offers it, V-cycles as a "
+                  "stationary solver, one thread, to the same relative residual. Its smoother stops on a row "
+                  "whose diagonal is below its absolute tolerance, which our Neumann rows (diagonal 1) trip on "
+                  "every cycle with the residual never moving; the rows are scaled to a unit diagonal for it.",
+                  "", *crates.read_text().rstrip("\n").split("\n"), ""]
+    else:
+        lines += ["(not measured here: run peers/amg_crates/run.sh)", ""]
+    lines += ["### Greenhow & Lin (0.13 s), multigrid against ILU(0)", "",
              "dx [mm] | preconditioner | particles | steps | PPE iterations/step | wall time [s] | "
              "ns/particle-step | peak memory [MB]", "--- | --- | --- | --- | --- | --- | --- | ---"]
     pairs = {}
@@ -120,12 +133,17 @@ def main():
             if rec:
                 pairs.setdefault(dx, {})[pc] = rec
                 lines.append(f"{dx:g} | {pc} | " + row(rec, digest))
-    lines += ["", "Largest difference between the two runs (the solver's tolerance, not a change of method):", "",
-              "dx [mm] | penetration [mm] | wall load [% of the load]", "--- | --- | ---"]
+    lines += ["", "Largest difference up to t = 0.12 s of each run from the multigrid run at tolerance 1e-7 (the "
+              "solution the tolerance approximates): the solver's error, not a change of method.", "",
+              "dx [mm] | preconditioner (tolerance 1e-5) | penetration [mm] | wall load [% of the load]",
+              "--- | --- | --- | ---"]
     for dx, p in pairs.items():
-        if len(p) == 2 and all(r["exit"] == 0 for r in p.values()):
-            pen, wall = largest_differences(p["ilu0"], p["multigrid"])
-            lines.append(f"{dx:g} | {pen * 1e3:.4f} | {100 * wall:.3f}")
+        tight = run(f"scaling_gl_dx{dx:g}_multigrid_tol1e-7", "greenhow_lin", dx,
+                    ['numerics.preconditioner="multigrid"', "numerics.ppe_tolerance=1e-7"])
+        for pc, rec in p.items():
+            if tight and rec["exit"] == 0 and tight["exit"] == 0:
+                pen, wall = largest_differences(tight, rec)
+                lines.append(f"{dx:g} | {pc} | {pen * 1e3:.4f} | {100 * wall:.3f}")
     lines += ["", "### Reference drop to t = 0.5 s (entry at 0.32 s), multigrid", "",
               "dx [mm] | particles | steps | PPE iterations/step | wall time [s] | ns/particle-step | "
               "peak memory [MB]", "--- | --- | --- | --- | --- | --- | ---"]
