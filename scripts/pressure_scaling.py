@@ -21,6 +21,7 @@ cache); --fresh reruns them.
 
 import argparse
 import csv
+import os
 import subprocess
 import sys
 import time
@@ -56,6 +57,13 @@ def largest_differences(a, b):
     return pen, wall
 
 
+def largest_jump(record):
+    """Largest change of the left-wall load between consecutive outputs up to t = 0.12 s, relative."""
+    c = columns(record)
+    v = [w for t, w in zip(c["t"], c["wall_left_force"]) if 0.01 < t <= 0.12 + 1e-9]
+    return max((abs(b - a) / max(abs(a), 1.0) for a, b in zip(v, v[1:])), default=float("nan"))
+
+
 def matrix_table(fresh):
     cache = OUT / "pressure_solvers.md"
     if fresh or not cache.is_file():
@@ -67,6 +75,23 @@ def matrix_table(fresh):
                                 text=True).stdout.strip()
         cache.parent.mkdir(parents=True, exist_ok=True)
         cache.write_text(f"<!-- commit {commit}, {time.strftime('%Y-%m-%d')} -->\n" + table)
+    body = cache.read_text().rstrip("\n").split("\n")
+    return body[0].removeprefix("<!-- ").removesuffix(" -->"), body[1:]
+
+
+def fmu_overhead(fresh):
+    """The FMU's step overhead and real-time factor (fmu/examples/step_overhead.rs) at dx 10 and 5 mm."""
+    cache = OUT / "step_overhead.md"
+    if fresh or not cache.is_file():
+        subprocess.run(["cargo", "build", "--release", "-p", "plunge-fmu", "--lib", "--example", "step_overhead"],
+                       cwd=ROOT, check=True)
+        env = dict(os.environ, PLUNGE_FMU_LIBRARY=str(ROOT / "target" / "release" / "libplunge.so"))
+        text = [f"<!-- {time.strftime('%Y-%m-%d')} -->"]
+        for dx in ("0.01", "0.005"):
+            out = subprocess.run([str(ROOT / "target" / "release" / "examples" / "step_overhead"), dx], cwd=ROOT,
+                                 env=env, check=True, capture_output=True, text=True).stdout
+            text += [f"    {line}" for line in out.rstrip("\n").split("\n")] + [""]
+        cache.write_text("\n".join(text) + "\n")
     body = cache.read_text().rstrip("\n").split("\n")
     return body[0].removeprefix("<!-- ").removesuffix(" -->"), body[1:]
 
@@ -134,16 +159,20 @@ def main():
                 pairs.setdefault(dx, {})[pc] = rec
                 lines.append(f"{dx:g} | {pc} | " + row(rec, digest))
     lines += ["", "Largest difference up to t = 0.12 s of each run from the multigrid run at tolerance 1e-7 (the "
-              "solution the tolerance approximates): the solver's error, not a change of method.", "",
-              "dx [mm] | preconditioner (tolerance 1e-5) | penetration [mm] | wall load [% of the load]",
-              "--- | --- | --- | ---"]
+              "solution the tolerance approximates): the solver's error, not a change of method. Outputs every "
+              "1 ms; where a run's own wall load jumps between two outputs by more than the difference, the "
+              "difference is a transient met at another instant, not an error of the solve.", "",
+              "dx [mm] | preconditioner (tolerance 1e-5) | penetration [mm] | wall load [% of the load] | "
+              "largest jump of its wall load between outputs [%] | same, the 1e-7 run [%]",
+              "--- | --- | --- | --- | --- | ---"]
     for dx, p in pairs.items():
         tight = run(f"scaling_gl_dx{dx:g}_multigrid_tol1e-7", "greenhow_lin", dx,
                     ['numerics.preconditioner="multigrid"', "numerics.ppe_tolerance=1e-7"])
         for pc, rec in p.items():
             if tight and rec["exit"] == 0 and tight["exit"] == 0:
                 pen, wall = largest_differences(tight, rec)
-                lines.append(f"{dx:g} | {pc} | {pen * 1e3:.4f} | {100 * wall:.3f}")
+                lines.append(f"{dx:g} | {pc} | {pen * 1e3:.4f} | {100 * wall:.3f} | "
+                             f"{100 * largest_jump(rec):.1f} | {100 * largest_jump(tight):.1f}")
     lines += ["", "### Reference drop to t = 0.5 s (entry at 0.32 s), multigrid", "",
               "dx [mm] | particles | steps | PPE iterations/step | wall time [s] | ns/particle-step | "
               "peak memory [MB]", "--- | --- | --- | --- | --- | --- | ---"]
@@ -165,6 +194,12 @@ def main():
             lines.append("this commit | " + row(new, digest))
         if base and new:
             lines += ["", f"Wall time ratio {new['wall_s'] / base['wall_s']:.2f} (this commit / {args.baseline_name})."]
+    stamp, overhead = fmu_overhead(args.fresh and not args.cached)
+    lines += ["", f"### The FMU stepped by a master, h = 1 ms ({stamp})", "",
+              "`PLUNGE_FMU_LIBRARY=target/release/libplunge.so cargo run --release -p plunge-fmu --example "
+              "step_overhead DX`: the cost of an fmi2DoStep with no sub-step and with one, and the real-time "
+              "factor (simulated seconds per wall second), the cylinder held above still water and forced into "
+              "it at 1 m/s:", "", *overhead]
     lines.append("")
     replace_section(args.report, TITLE, lines)
     print(f"wrote the section of {args.report}")
