@@ -211,36 +211,24 @@ fn sort_row(columns: &mut [u32], values: &mut [f64]) {
 /// each row of B in its stored order.
 pub fn multiply(a: CsrView, b: CsrView) -> CsrMatrix {
     assert_eq!(a.column_count, b.rows(), "inner dimensions");
-    let rows = a.rows();
-    let chunks: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)> = (0..rows.div_ceil(ROWS_PER_TASK))
-        .into_par_iter()
-        .map(|chunk| {
-            let lo = chunk * ROWS_PER_TASK;
-            let hi = (lo + ROWS_PER_TASK).min(rows);
-            let mut accumulator = RowAccumulator::new(b.column_count);
-            let mut lengths = Vec::with_capacity(hi - lo);
-            let mut columns = Vec::new();
-            let mut values = Vec::new();
-            for i in lo..hi {
-                let before = columns.len();
-                for k in a.row_start[i]..a.row_start[i + 1] {
-                    let (row, factor) = (a.column[k] as usize, a.value[k]);
-                    for l in b.row_start[row]..b.row_start[row + 1] {
-                        accumulator.add(b.column[l], factor * b.value[l]);
-                    }
+    build_rows(
+        a.rows(),
+        b.column_count,
+        |i, accumulator, columns, values| {
+            for k in a.row_start[i]..a.row_start[i + 1] {
+                let (row, factor) = (a.column[k] as usize, a.value[k]);
+                for l in b.row_start[row]..b.row_start[row + 1] {
+                    accumulator.add(b.column[l], factor * b.value[l]);
                 }
-                accumulator.drain_into(&mut columns, &mut values);
-                lengths.push(columns.len() - before);
             }
-            (lengths, columns, values)
-        })
-        .collect();
-    concatenate_rows(chunks, b.column_count)
+            accumulator.drain_into(columns, values);
+        },
+    )
 }
 
 /// P = (I − ω D⁻¹ A) P₀ for the piecewise-constant P₀ of `aggregate_of` (one 1 per row, in the column of
 /// the row's aggregate): row i of P is e_{agg(i)} − (ω / aᵢᵢ) Σₖ aᵢₖ e_{agg(k)}, accumulated in A's row
-/// order (Vaněk, Mandel & Brezina 1996, eq. 3.3).
+/// order (Vaněk, Mandel & Brezina 1996, eq. 3.3), then truncated (`truncate_row`).
 pub fn smoothed_prolongator(
     a: &SparseMatrix,
     aggregate_of: &[u32],
@@ -248,38 +236,44 @@ pub fn smoothed_prolongator(
     omega: f64,
     truncation: f64,
 ) -> CsrMatrix {
-    let rows = a.rows();
+    build_rows(a.rows(), aggregates, |i, accumulator, columns, values| {
+        let before = columns.len();
+        let d = a.diagonal[i];
+        let scale = if d != 0.0 { omega / d } else { 0.0 };
+        accumulator.add(aggregate_of[i], 1.0);
+        for k in a.row_start[i]..a.row_start[i + 1] {
+            accumulator.add(aggregate_of[a.column[k] as usize], -scale * a.value[k]);
+        }
+        accumulator.drain_into(columns, values);
+        truncate_row(columns, values, before, truncation, aggregate_of[i]);
+    })
+}
+
+/// A matrix of `rows` rows over `column_count` columns, row i appended to the columns and values by
+/// `row(i, …)`, in tasks of `ROWS_PER_TASK` rows each with its own accumulator, concatenated in order.
+fn build_rows(
+    rows: usize,
+    column_count: usize,
+    row: impl Fn(usize, &mut RowAccumulator, &mut Vec<u32>, &mut Vec<f64>) + Sync,
+) -> CsrMatrix {
     let chunks: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)> = (0..rows.div_ceil(ROWS_PER_TASK))
         .into_par_iter()
         .map(|chunk| {
             let lo = chunk * ROWS_PER_TASK;
             let hi = (lo + ROWS_PER_TASK).min(rows);
-            let mut accumulator = RowAccumulator::new(aggregates);
+            let mut accumulator = RowAccumulator::new(column_count);
             let mut lengths = Vec::with_capacity(hi - lo);
             let mut columns = Vec::new();
             let mut values = Vec::new();
             for i in lo..hi {
                 let before = columns.len();
-                let d = a.diagonal[i];
-                let scale = if d != 0.0 { omega / d } else { 0.0 };
-                accumulator.add(aggregate_of[i], 1.0);
-                for k in a.row_start[i]..a.row_start[i + 1] {
-                    accumulator.add(aggregate_of[a.column[k] as usize], -scale * a.value[k]);
-                }
-                accumulator.drain_into(&mut columns, &mut values);
-                truncate_row(
-                    &mut columns,
-                    &mut values,
-                    before,
-                    truncation,
-                    aggregate_of[i],
-                );
+                row(i, &mut accumulator, &mut columns, &mut values);
                 lengths.push(columns.len() - before);
             }
             (lengths, columns, values)
         })
         .collect();
-    concatenate_rows(chunks, aggregates)
+    concatenate_rows(chunks, column_count)
 }
 
 /// Drops the entries of the row starting at `start` smaller than `truncation` × its largest, except the
