@@ -143,7 +143,11 @@ def main():
                   "stationary solver, one thread, to the same relative residual. Its smoother stops on a row "
                   "whose diagonal is below its absolute tolerance, which our Neumann rows (diagonal 1) trip on "
                   "every cycle with the residual never moving; the rows are scaled to a unit diagonal for it.",
-                  "", *crates.read_text().rstrip("\n").split("\n"), ""]
+                  "", *crates.read_text().rstrip("\n").split("\n"), "",
+                  "plunge keeps its own multigrid (`src/solver/multigrid.rs`): on the same systems it needs fewer "
+                  "cycles at every spacing and their number does not grow with refinement, where the crate's does "
+                  "(the two tables above); and every part of it runs on the solver's threads with the same bits "
+                  "for any thread count.", ""]
     else:
         lines += ["(not measured here: run peers/amg_crates/run.sh)", ""]
     lines += ["### Greenhow & Lin (0.13 s), multigrid against ILU(0)", "",
