@@ -102,8 +102,9 @@ const POWER_ITERATIONS: usize = 8;
 /// The Jacobi weights ω / aᵢᵢ with ω = 4 / (3 λ), λ the spectral radius of D⁻¹A estimated by
 /// `POWER_ITERATIONS` power iterations from a fixed start (so the same bits on every run), and 1.1×
 /// that, the estimate coming from below. Gershgorin's bound maxᵢ Σⱼ |aᵢⱼ| / |aᵢᵢ| is 2 on the finest level
-/// and close to λ there, but the Galerkin operators above have positive off-diagonals that make the bound
-/// several times λ: too small an ω, and coarse levels that hardly smooth.
+/// against λ ≈ 1.3 there (G&L at dx 5 mm), and on the Galerkin operators above, whose off-diagonals are
+/// not all negative, several times λ (17 against 1.8): too small an ω, and coarse levels that hardly
+/// smooth (18 BiCGSTAB iterations at dx 5 mm with Gershgorin's bound, 7 with this estimate).
 fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
     let n = a.rows();
     let inverse_diagonal: Vec<f64> = a
@@ -191,11 +192,6 @@ impl Multigrid {
             coarsest,
             sweeps: settings.sweeps,
         }
-    }
-
-    /// Number of levels, the finest and the coarsest included.
-    pub fn level_count(&self) -> usize {
-        self.levels.len() + 1
     }
 
     /// Unknowns of each level, finest first.
