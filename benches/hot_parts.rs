@@ -10,11 +10,11 @@
 //! (`valgrind --tool=callgrind`), see docs/benchmarks.md.
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use plunge::solver::bicgstab;
-use plunge::solver::multigrid::MultigridSettings;
 use plunge::solver::neighbour_search::{build_neighbour_lists, CellGrid};
 use plunge::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
 use plunge::step::pressure::assembly::assemble;
 use plunge::step::pressure::entry_sample::entry_sample;
+use plunge::step::pressure::solve::multigrid_settings;
 use std::hint::black_box;
 
 fn hot_parts(c: &mut Criterion) {
@@ -70,12 +70,7 @@ fn hot_parts(c: &mut Criterion) {
         class_of_row: &sample.class_of_row,
         strips: sample.ilu_blocks,
         points: &sample.points,
-        multigrid: MultigridSettings {
-            first_cell: sim.scene().numerics.multigrid_cell * sim.scene().numerics.dx,
-            coarsening: 3.0,
-            coarsest_size: 150,
-            sweeps: sim.scene().numerics.multigrid_sweeps,
-        },
+        multigrid: multigrid_settings(&sim.scene().numerics),
     };
     c.bench_function(
         "PPE solve, multigrid-BiCGSTAB to 1e-6, cold (dx 5 mm)",

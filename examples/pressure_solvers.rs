@@ -10,6 +10,7 @@ use plunge::solver::bicgstab;
 use plunge::solver::multigrid::MultigridSettings;
 use plunge::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
 use plunge::step::pressure::entry_sample::entry_sample;
+use plunge::step::pressure::solve::multigrid_settings;
 use std::time::Instant;
 
 /// Repetitions of each timing; the fastest is reported (a shared machine only ever adds time).
@@ -54,9 +55,8 @@ fn compare_at(dx: f64, threads: usize, cell: f64, sweeps: usize) {
         points: &sample.points,
         multigrid: MultigridSettings {
             first_cell: cell * dx,
-            coarsening: 3.0,
-            coarsest_size: 150,
             sweeps,
+            ..multigrid_settings(&sample.simulation.scene().numerics)
         },
     };
     for choice in [PreconditionerChoice::Ilu0, PreconditionerChoice::Multigrid] {

@@ -1,4 +1,4 @@
-//! The linear solve of the pressure pass: BiCGSTAB with an ILU(0) (or Jacobi) preconditioner.
+//! The linear solve of the pressure pass: BiCGSTAB with a multigrid, ILU(0) or Jacobi preconditioner.
 
 use super::assembly::PressureSystem;
 use crate::error::SimulationError;
@@ -6,7 +6,7 @@ use crate::scene::Numerics;
 use crate::solver::bicgstab;
 use crate::solver::block_ilu;
 use crate::solver::multigrid::MultigridSettings;
-use crate::solver::preconditioner::{Preconditioner, PreconditionerLayout};
+use crate::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
 use nalgebra::Vector2;
 
 /// Growth of the multigrid's aggregation cells from one level to the next: ×3 in side, about ×9 fewer
@@ -14,6 +14,16 @@ use nalgebra::Vector2;
 const MULTIGRID_COARSENING: f64 = 3.0;
 /// The multigrid solves a level of at most this many unknowns directly (dense LU, ~n³/3 operations).
 const MULTIGRID_COARSEST_SIZE: usize = 150;
+
+/// The multigrid's settings for a scene's numerics.
+pub fn multigrid_settings(numerics: &Numerics) -> MultigridSettings {
+    MultigridSettings {
+        first_cell: numerics.multigrid_cell * numerics.dx,
+        coarsening: MULTIGRID_COARSENING,
+        coarsest_size: MULTIGRID_COARSEST_SIZE,
+        sweeps: numerics.multigrid_sweeps,
+    }
+}
 
 /// The system's matrix with its preconditioner, built once a step and used for every right-hand side
 /// of it (the main solve and a body's two acceleration responses).
@@ -38,34 +48,40 @@ impl<'a> PressureSolver<'a> {
         numerics: &Numerics,
         time: f64,
     ) -> Self {
+        // Each preconditioner gets only what it reads: the strip classes for ILU(0), the positions for
+        // the multigrid.
         let strips = numerics.ilu_blocks;
-        let class_of_row: Vec<u32> = system
-            .particle_of
-            .iter()
-            .map(|&p| {
-                block_ilu::class_of(
-                    positions[p as usize].x,
-                    basin_width,
-                    strips,
-                    0.5 * search_radius,
-                )
-            })
-            .collect();
-        let points: Vec<Vector2<f64>> = system
-            .particle_of
-            .iter()
-            .map(|&p| positions[p as usize])
-            .collect();
+        let class_of_row: Vec<u32> = if numerics.preconditioner == PreconditionerChoice::Ilu0 {
+            system
+                .particle_of
+                .iter()
+                .map(|&p| {
+                    block_ilu::class_of(
+                        positions[p as usize].x,
+                        basin_width,
+                        strips,
+                        0.5 * search_radius,
+                    )
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let points: Vec<Vector2<f64>> =
+            if numerics.preconditioner == PreconditionerChoice::Multigrid {
+                system
+                    .particle_of
+                    .iter()
+                    .map(|&p| positions[p as usize])
+                    .collect()
+            } else {
+                Vec::new()
+            };
         let layout = PreconditionerLayout {
             class_of_row: &class_of_row,
             strips,
             points: &points,
-            multigrid: MultigridSettings {
-                first_cell: numerics.multigrid_cell * numerics.dx,
-                coarsening: MULTIGRID_COARSENING,
-                coarsest_size: MULTIGRID_COARSEST_SIZE,
-                sweeps: numerics.multigrid_sweeps,
-            },
+            multigrid: multigrid_settings(numerics),
         };
         let preconditioner =
             Preconditioner::build(numerics.preconditioner, &system.matrix, &layout);
