@@ -184,6 +184,13 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "divergence of position ∇·r below which a particle is on the free surface (p = 0); 2 inside",
     ),
     key(
+        "numerics.body_separation",
+        "",
+        "the water may leave the body: fluid next to it whose solved pressure is below the atmosphere's, \
+         and that air can reach (a chain of such particles from the free surface), gets p = 0 and the \
+         pressure is solved again; off, the water never leaves the body",
+    ),
+    key(
         "numerics.threads",
         "",
         "worker threads (0: `RAYON_NUM_THREADS` or the CPU count)",

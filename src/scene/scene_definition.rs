@@ -184,6 +184,12 @@ pub struct Numerics {
     pub surface_pressure_offset: bool,
     /// Divergence of position below which a particle is on the free surface (p = 0); 2 inside (default 1.5).
     pub free_surface_threshold: f64,
+    /// The water may leave the body: fluid next to the body whose solved pressure is below the
+    /// atmosphere's, and that air can reach (a chain of such particles from the free surface), gets p = 0
+    /// and the pressure is solved again (`step::pressure::solve_pressure`). Without it the sheets that
+    /// run round a cylinder's flanks stay on it and pull it down by suction that grows as dx and Δt
+    /// shrink (docs/validation.md, "Separation"). Default true; false is the seed's scheme.
+    pub body_separation: bool,
     /// Worker threads; 0 takes RAYON_NUM_THREADS or the CPU count (default 0).
     pub threads: usize,
 }
@@ -215,6 +221,7 @@ impl Default for Numerics {
             laplacian_correction: true,
             surface_pressure_offset: true,
             free_surface_threshold: 1.5,
+            body_separation: true,
             threads: 0,
         }
     }

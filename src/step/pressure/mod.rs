@@ -22,6 +22,7 @@ use body_load::{
 };
 use boundary_rows::BodyFrame;
 use nalgebra::{Matrix2, Vector2};
+use rayon::prelude::*;
 use solve::PressureSolver;
 
 /// What the pressure pass reads of the state at the start of the step.
@@ -84,9 +85,110 @@ pub struct BodyOutcome {
 
 /// Assembles the Poisson system, solves it (BiCGSTAB, warm start from last step's pressure) and
 /// measures the load on the body.
+///
+/// With a body and `numerics.body_separation` the water may leave the body: the fluid particles next to
+/// the body whose solved pressure is below the atmosphere's and that air can reach (a chain of such
+/// particles from a particle of given pressure, [`separating_particles`]) are given p = 0 and the system
+/// is solved again, until no particle separates or after [`MAX_SEPARATION_SOLVES`] solves: a grow-only
+/// active set for p ≥ 0 on the wetted surface that air can reach. The Laplacian's rows are an M-matrix,
+/// so raising given pressures from below zero to zero raises the solution everywhere and no new
+/// suction appears: one re-solve has been enough in every run measured (G&L at dx 5 mm: the same
+/// penetration to 1e-5 m with 1, 2, 4 or 8 allowed). Without separation the sheets that run round a
+/// cylinder's flanks stay on it and pull it down by suction that grows as dx and Δt shrink
+/// (docs/validation.md, "Separation").
 pub fn solve_pressure(
     ctx: &StepContext,
     inputs: &PressureInputs,
+    timings: &mut PassTimings,
+) -> Result<PressureOutcome, SimulationError> {
+    let passes = if inputs.previous.body.is_some() && ctx.numerics.body_separation {
+        MAX_SEPARATION_SOLVES - 1
+    } else {
+        0
+    };
+    let mut given = GivenPressure {
+        dirichlet: inputs.surface.free_surface.clone(),
+        pressure: inputs.surface.pressure.clone(),
+    };
+    let mut outcome = solve_with_given(ctx, inputs, &given, inputs.previous.pressure, timings)?;
+    let mut iterations = outcome.iterations;
+    for _ in 0..passes {
+        let separating = separating_particles(inputs, &given.dirichlet, &outcome.pressure);
+        if separating.is_empty() {
+            break;
+        }
+        for i in separating {
+            given.dirichlet[i] = true;
+            given.pressure[i] = 0.0;
+        }
+        outcome = solve_with_given(ctx, inputs, &given, &outcome.pressure, timings)?;
+        iterations += outcome.iterations;
+    }
+    outcome.iterations = iterations;
+    Ok(outcome)
+}
+
+/// Most solves of one step with `numerics.body_separation` (the first and its re-solves).
+pub const MAX_SEPARATION_SOLVES: usize = 4;
+
+/// The fluid particles whose pressure is given, not solved for, and that pressure.
+struct GivenPressure {
+    dirichlet: Vec<bool>,
+    pressure: Vec<f64>,
+}
+
+/// Fluid particles where the water leaves the body in this solve: not given, a body particle in
+/// their support and a pressure below the atmosphere's, reached from a given-pressure fluid particle
+/// (the free surface, or water already separated) through such particles (a flood fill through the
+/// supports: the region of p = 0 grows from the free surface along the body, where air can follow).
+fn separating_particles(
+    inputs: &PressureInputs,
+    dirichlet: &[bool],
+    pressure: &[f64],
+) -> Vec<usize> {
+    let nf = inputs.divergence.len();
+    let body_start = inputs.previous.body_start;
+    let lists = &inputs.neighbours.fluid;
+    let suction: Vec<bool> = (0..nf)
+        .into_par_iter()
+        .map(|i| {
+            !dirichlet[i]
+                && pressure[i] < 0.0
+                && lists.of(i).iter().any(|nb| nb.j as usize >= body_start)
+        })
+        .collect();
+    let mut separating = vec![false; nf];
+    let mut queue: Vec<usize> = (0..nf)
+        .filter(|&i| {
+            suction[i]
+                && lists
+                    .of(i)
+                    .iter()
+                    .any(|nb| (nb.j as usize) < nf && dirichlet[nb.j as usize])
+        })
+        .collect();
+    for &i in &queue {
+        separating[i] = true;
+    }
+    while let Some(i) = queue.pop() {
+        for nb in lists.of(i) {
+            let j = nb.j as usize;
+            if j < nf && suction[j] && !separating[j] {
+                separating[j] = true;
+                queue.push(j);
+            }
+        }
+    }
+    (0..nf).filter(|&i| separating[i]).collect()
+}
+
+/// One assembly, solve and body load with the given pressures of `given`, warm-started from `warm`
+/// (one value per particle).
+fn solve_with_given(
+    ctx: &StepContext,
+    inputs: &PressureInputs,
+    given: &GivenPressure,
+    warm: &[f64],
     timings: &mut PassTimings,
 ) -> Result<PressureOutcome, SimulationError> {
     let nf = inputs.divergence.len();
@@ -101,7 +203,7 @@ pub fn solve_pressure(
             particle_count: n,
             fluid_neighbours: &inputs.neighbours.fluid,
             boundary_neighbours: &inputs.neighbours.boundary,
-            dirichlet: &inputs.surface.free_surface,
+            dirichlet: &given.dirichlet,
             divergence: inputs.divergence,
             density: &inputs.surface.density,
             rest_density: ctx.rest_density,
@@ -109,7 +211,7 @@ pub fn solve_pressure(
             eta_squared: ctx.eta_squared,
             dt: ctx.dt,
             density_invariance: numerics.density_invariance,
-            dirichlet_pressure: &inputs.surface.pressure,
+            dirichlet_pressure: &given.pressure,
             previous_gradient,
         };
         assemble_anchored(&poisson, inputs.previous.pressure)
@@ -130,7 +232,7 @@ pub fn solve_pressure(
         let mut solution: Vec<f64> = system
             .particle_of
             .iter()
-            .map(|&p| inputs.previous.pressure[p as usize])
+            .map(|&p| warm[p as usize])
             .collect();
         let solver = PressureSolver::new(
             &system,

@@ -1,0 +1,63 @@
+//! The water leaving a body (`numerics.body_separation`): the Greenhow & Lin entry at dx = 10 mm.
+//!
+//! Without separation the sheets that run round the cylinder's flanks stay on it and pull it down by
+//! suction, and how far they follow it depends on the step: the penetration at 0.12 s moved by 3.3 mm
+//! from Courant 0.2 to 0.05 at dx 10 mm (and by 8.6 mm at dx 5 mm). With the water free to leave the
+//! body where its pressure would fall below the atmosphere's it moved by 0.5 mm (docs/validation.md).
+
+use plunge::{Scene, Simulation};
+
+/// Penetration of the Greenhow & Lin entry at 0.12 s, dx = 10 mm, free stepping at Courant `cfl`,
+/// with the scene's settings changed by `overrides`.
+fn penetration_at_0_12_s(cfl: f64, overrides: &[&str]) -> f64 {
+    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
+    let mut sets = vec![
+        "numerics.dx=0.01".to_string(),
+        format!("numerics.cfl={cfl}"),
+    ];
+    sets.extend(overrides.iter().map(|s| s.to_string()));
+    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
+    let mut sim = Simulation::new(scene).expect("simulation");
+    let depth = sim.scene().basin.water_depth;
+    let bottom = |sim: &Simulation| {
+        let b = sim.body().expect("a body");
+        depth - b.bottom()
+    };
+    let (mut t0, mut h0) = (sim.time(), bottom(&sim));
+    while sim.time() < 0.12 {
+        let dt = sim.stable_dt();
+        sim.step(dt).expect("step");
+        (t0, h0) = if sim.time() >= 0.12 {
+            let h1 = bottom(&sim);
+            let s = (0.12 - t0) / (sim.time() - t0);
+            return h0 + s * (h1 - h0);
+        } else {
+            (sim.time(), bottom(&sim))
+        };
+    }
+    h0
+}
+
+#[test]
+fn with_separation_the_entry_does_not_depend_on_the_time_step() {
+    let separation = ["numerics.body_separation=true"];
+    let coarse = penetration_at_0_12_s(0.2, &separation);
+    let fine = penetration_at_0_12_s(0.05, &separation);
+    println!("H(0.12 s) = {coarse:.4} m at Courant 0.2, {fine:.4} m at 0.05");
+    assert!(
+        (fine - coarse).abs() < 1.5e-3,
+        "penetration moved by {:.2} mm when Δt was quartered",
+        (fine - coarse) * 1e3
+    );
+}
+
+#[test]
+fn with_separation_the_entry_is_braked_harder_than_with_water_held_on_the_body() {
+    let held = penetration_at_0_12_s(0.2, &["numerics.body_separation=false"]);
+    let separating = penetration_at_0_12_s(0.2, &["numerics.body_separation=true"]);
+    println!("H(0.12 s) = {held:.4} m held, {separating:.4} m separating");
+    assert!(
+        separating < held - 3e-3,
+        "separation changed the penetration only from {held:.4} to {separating:.4} m"
+    );
+}
