@@ -3,7 +3,8 @@
 //! Without separation the sheets that run round the cylinder's flanks stay on it and pull it down by
 //! suction, and how far they follow it depends on the step: the penetration at 0.12 s moved by 3.3 mm
 //! from Courant 0.2 to 0.05 at dx 10 mm (and by 8.6 mm at dx 5 mm). With the water free to leave the
-//! body where its pressure would fall below the atmosphere's it moved by 0.5 mm (docs/validation.md).
+//! body where its pressure would fall below the atmosphere's it moved by 0.5 mm (docs/validation.md). The
+//! rule is opt-in; these tests switch it on and off explicitly.
 
 use plunge::{Scene, Simulation};
 
