@@ -62,3 +62,49 @@ fn with_separation_the_entry_is_braked_harder_than_with_water_held_on_the_body()
         "separation changed the penetration only from {held:.4} to {separating:.4} m"
     );
 }
+
+/// A light cylinder (density 100, a tenth of the water's) entering Greenhow & Lin's basin at 2.955 m/s,
+/// dx = 18 mm (r/3), as a free body with the water free to leave it. Where the water had left the body
+/// the Neumann extrapolation used to press on the dry surface with ρ₀ |g − a| dx, a load proportional to
+/// the body's own acceleration: the body (0.95 kg/m) was thrown back out at 1.7 m/s by 0.04 s under loads
+/// of 1 000 N/m. Such a surface now takes the given pressure (p = 0) and the body keeps sinking, braked
+/// by buoyancy.
+#[test]
+fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
+    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
+    let sets = [
+        "numerics.dx=0.018",
+        "body.density=100",
+        "numerics.body_separation=true",
+    ]
+    .map(String::from);
+    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
+    let mut sim = Simulation::new(scene).expect("simulation");
+    let mut largest_load: f64 = 0.0;
+    while sim.time() < 0.06 {
+        let dt = sim.stable_dt();
+        sim.step(dt).expect("step");
+        let b = sim.body().expect("a body");
+        if sim.time() > 0.01 {
+            // The fluid's load from Newton's law: m a − m g.
+            let load = b.mass * (b.acceleration.y + 9.81);
+            largest_load = largest_load.max(load.abs());
+        }
+    }
+    let b = sim.body().expect("a body");
+    println!(
+        "at {:.3} s: vy = {:+.3} m/s, largest load after 10 ms {largest_load:.0} N/m",
+        sim.time(),
+        b.velocity.y
+    );
+    assert!(
+        b.velocity.y < 0.0 && b.velocity.y > -1.0,
+        "the light body moves at {:+.3} m/s at 0.06 s (it should still sink, braked)",
+        b.velocity.y
+    );
+    assert!(
+        largest_load < 200.0,
+        "a load of {largest_load:.0} N/m on a body of {:.2} kg/m",
+        b.mass
+    );
+}

@@ -188,10 +188,10 @@ pub struct Numerics {
     /// atmosphere's, and that air can reach (a chain of such particles from the free surface), gets p = 0
     /// and the pressure is solved again (`step::pressure::solve_pressure`). Without it the sheets that
     /// run round a cylinder's flanks stay on it and pull it down by suction that grows as dx and Δt
-    /// shrink (docs/validation.md, "Separation"). Default false: with it a light body (density ratio
-    /// 0.1, dx = r/3) entering at 2.955 m/s is thrown back out at 0.036 s (the set of separated
-    /// particles and the body's acceleration feed each other from step to step), so it is opt-in until
-    /// the set is solved together with the acceleration.
+    /// shrink (docs/validation.md, "Separation"). Body particles whose fluid neighbours have all
+    /// separated are dry: they take p = 0, not the Neumann extrapolation. Default false until the
+    /// coupling examples and the reports are redone with it (docs/validation.md, "Why it is not the
+    /// default yet").
     pub body_separation: bool,
     /// Worker threads; 0 takes RAYON_NUM_THREADS or the CPU count (default 0).
     pub threads: usize,

@@ -49,6 +49,10 @@ pub struct PoissonInputs<'a> {
     /// ∇p of each fluid particle at the last step, for the linear-consistency correction of the
     /// Laplacian; `None` leaves the Laplacian uncorrected.
     pub previous_gradient: Option<&'a [Vector2<f64>]>,
+    /// Boundary particles from this index on (the body's, with `numerics.body_separation`; else
+    /// `particle_count`) whose fluid neighbours all have a given pressure are exposed: no water presses
+    /// on them with a Neumann condition, so they take the given pressures' mean and no lever.
+    pub exposed_from: usize,
 }
 
 /// The assembled system, with the map between particles and unknowns.
@@ -225,6 +229,20 @@ fn boundary_row(
     let total: f64 = list.iter().map(|nb| nb.w).sum();
     let mut lever = Vector2::zeros();
     let mut known_boundary = 0.0;
+    // Where the water has left the body (every fluid neighbour given, p = 0 where it separated), the
+    // extrapolation p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f) would press with ρ₀ |g − a| dx on a dry surface:
+    // a load proportional to the body's own acceleration, a spurious added mass of ±ρ₀ dx/2 per unit arc
+    // that a light body (m comparable to it) cannot carry.
+    let exposed = p >= inputs.exposed_from
+        && list
+            .iter()
+            .all(|nb| unknown_of[nb.j as usize] == NOT_AN_UNKNOWN);
+    if exposed && total > 0.0 {
+        let known = list
+            .iter()
+            .map(|nb| nb.w * inputs.dirichlet_pressure[nb.j as usize]);
+        return (1.0, known.sum::<f64>() / total, Vector2::zeros());
+    }
     if total > 0.0 {
         for nb in list {
             let weight = nb.w / total;

@@ -67,7 +67,13 @@ impl BodySurface {
                 continue;
             }
             let normal = normals[w];
-            let lever = self.radius - frame.offsets[w - frame.body_start].norm();
+            // An exposed ring particle (dry: see `assembly::PoissonInputs::exposed_from`) has no
+            // Neumann lever and no gradient to carry its given pressure along.
+            let lever = if system.neumann_lever[u as usize] == Vector2::zeros() {
+                0.0
+            } else {
+                self.radius - frame.offsets[w - frame.body_start].norm()
+            };
             let p_surface = field[u as usize] + rest_density * gma(w).dot(&(normal * lever));
             f -= normal * (p_surface * self.arc);
         }

@@ -139,6 +139,7 @@ impl EntrySample {
             density_invariance: 0.0,
             dirichlet_pressure: &self.zero,
             previous_gradient: Some(&self.gradient),
+            exposed_from: particles.len(),
         }
     }
 }

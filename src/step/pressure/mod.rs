@@ -182,6 +182,38 @@ fn separating_particles(
     (0..nf).filter(|&i| separating[i]).collect()
 }
 
+/// The Poisson system's inputs with the given pressures `dirichlet` / `dirichlet_pressure`.
+fn poisson_inputs<'a>(
+    ctx: &StepContext,
+    inputs: &'a PressureInputs,
+    dirichlet: &'a [bool],
+    dirichlet_pressure: &'a [f64],
+) -> PoissonInputs<'a> {
+    let numerics = ctx.numerics;
+    PoissonInputs {
+        fluid_count: inputs.divergence.len(),
+        particle_count: inputs.positions.len(),
+        fluid_neighbours: &inputs.neighbours.fluid,
+        boundary_neighbours: &inputs.neighbours.boundary,
+        dirichlet,
+        divergence: inputs.divergence,
+        density: &inputs.surface.density,
+        rest_density: ctx.rest_density,
+        volume: ctx.volume,
+        eta_squared: ctx.eta_squared,
+        dt: ctx.dt,
+        density_invariance: numerics.density_invariance,
+        dirichlet_pressure,
+        previous_gradient: numerics
+            .laplacian_correction
+            .then_some(inputs.previous.gradient),
+        exposed_from: match inputs.previous.body {
+            Some(_) if numerics.body_separation => inputs.previous.body_start,
+            _ => inputs.positions.len(),
+        },
+    }
+}
+
 /// One assembly, solve and body load with the given pressures of `given`, warm-started from `warm`
 /// (one value per particle).
 fn solve_with_given(
@@ -195,25 +227,7 @@ fn solve_with_given(
     let n = inputs.positions.len();
     let numerics = ctx.numerics;
     let (system, _, dirichlet_pressure) = timings.time(Pass::PressureAssembly, || {
-        let previous_gradient = numerics
-            .laplacian_correction
-            .then_some(inputs.previous.gradient);
-        let poisson = PoissonInputs {
-            fluid_count: nf,
-            particle_count: n,
-            fluid_neighbours: &inputs.neighbours.fluid,
-            boundary_neighbours: &inputs.neighbours.boundary,
-            dirichlet: &given.dirichlet,
-            divergence: inputs.divergence,
-            density: &inputs.surface.density,
-            rest_density: ctx.rest_density,
-            volume: ctx.volume,
-            eta_squared: ctx.eta_squared,
-            dt: ctx.dt,
-            density_invariance: numerics.density_invariance,
-            dirichlet_pressure: &given.pressure,
-            previous_gradient,
-        };
+        let poisson = poisson_inputs(ctx, inputs, &given.dirichlet, &given.pressure);
         assemble_anchored(&poisson, inputs.previous.pressure)
     });
     let previous = inputs.previous;
