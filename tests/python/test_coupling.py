@@ -55,6 +55,24 @@ def test_added_mass_and_implicit_coupling_stay_bounded_at_density_ratio_0_1(fmu_
     assert r["penetration"][-1] > 0.0
 
 
+def test_implicit_coupling_of_a_light_cylinder_with_the_water_free_to_leave_it_stays_in_the_water(fmu_path, tmp_path):
+    """Density ratio 0.1 with `numerics.body_separation` (a scene file given as the FMU's `scene` parameter).
+    Where the water had left the body the Neumann extrapolation pressed on the dry surface in proportion to the
+    body's acceleration, and this entry was thrown back out at +23 m/s by 0.026 s; dry body particles now take
+    the atmosphere's pressure (docs/validation.md, Separation)."""
+    text = (ROOT / "scenes" / "seed_rho500.toml").read_text()
+    assert "[numerics]\n" in text
+    scene = tmp_path / "separating.toml"
+    scene.write_text(text.replace("[numerics]\n", "[numerics]\nbody_separation = true\n"))
+    r = run_free_fall(entry_case("implicit", 100.0, parameters={"scene": str(scene)}), fmu_path)
+    assert r.completed, r.stop_reason
+    speed = np.hypot(r["vx"], r["vy"])
+    print(f"largest speed {speed.max():.3f} m/s, penetration at the end {r['penetration'][-1]:.4f} m")
+    assert speed.max() <= 3.0, "no faster than the entry (2.955 m/s, plus 2 mm of free fall)"
+    assert r["penetration"][-1] > 0.0, "the body stays in the water"
+    assert r["vy"][-1] < 0.0, "and still sinks, braked"
+
+
 def test_explicit_coupling_of_a_heavy_cylinder_is_stable_and_agrees_with_implicit(fmu_path):
     explicit = run_free_fall(entry_case("explicit", 3000.0), fmu_path)
     implicit = run_free_fall(entry_case("implicit", 3000.0), fmu_path)
