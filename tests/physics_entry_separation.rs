@@ -80,6 +80,7 @@ fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
     .map(String::from);
     let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
     let mut sim = Simulation::new(scene).expect("simulation");
+    let gravity = sim.scene().fluid.gravity;
     let mut largest_load: f64 = 0.0;
     while sim.time() < 0.06 {
         let dt = sim.stable_dt();
@@ -87,7 +88,7 @@ fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
         let b = sim.body().expect("a body");
         if sim.time() > 0.01 {
             // The fluid's load from Newton's law: m a − m g.
-            let load = b.mass * (b.acceleration.y + 9.81);
+            let load = b.mass * (b.acceleration.y + gravity);
             largest_load = largest_load.max(load.abs());
         }
     }
