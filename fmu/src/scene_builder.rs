@@ -145,9 +145,13 @@ mod tests {
     use super::*;
     use std::ffi::CString;
 
-    fn resources_with_default_scene() -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("plunge-fmu-scene-test-{}", std::process::id()));
+    /// A resources folder with the default scene, one per test: the tests run in parallel, and one
+    /// writing the file while another reads it gave the reader half a scene.
+    fn resources_with_default_scene(test: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!(
+            "plunge-fmu-scene-test-{}-{test}",
+            std::process::id()
+        ));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join(DEFAULT_SCENE_FILE), plunge_core::DEFAULT_SCENE).unwrap();
         dir
@@ -155,7 +159,7 @@ mod tests {
 
     #[test]
     fn unset_parameters_keep_the_scene_values_and_set_ones_override_them() {
-        let dir = resources_with_default_scene();
+        let dir = resources_with_default_scene("overrides");
         let mut store = ValueStore::new();
         store.set_by_master(Var::NumericsDx, Value::Real(0.01));
         store.set_by_master(Var::BodyY, Value::Real(0.15));
@@ -180,7 +184,7 @@ mod tests {
 
     #[test]
     fn a_body_through_the_floor_is_refused_with_the_key() {
-        let dir = resources_with_default_scene();
+        let dir = resources_with_default_scene("floor");
         let mut store = ValueStore::new();
         store.set_by_master(Var::BodyY, Value::Real(0.01));
         let e = build_scene(&store, Some(&dir)).unwrap_err();
