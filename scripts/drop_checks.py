@@ -11,8 +11,8 @@ For each run directory (a `scenes/seed_rhoR.toml` run to 3 s with `--set probes.
   rise of the water by the floating body's displacement (the bar: within 1 %);
 - late peak: the largest wall-load sample after 2 s over the settled load (the bar: ≤ 2).
 
-Usage: scripts/drop_checks.py RUN_DIR [RUN_DIR ...]  (each with timeseries.csv and the scene's
-density in its name or summary); prints one line per run.
+Usage: scripts/drop_checks.py RUN_DIR [RUN_DIR ...]  (each with timeseries.csv and summary.json; the body's
+density is read from the scene's file name in summary.json, seed_rhoR.toml); prints one line per run.
 """
 import csv
 import json
