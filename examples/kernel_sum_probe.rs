@@ -1,8 +1,9 @@
 //! Diagnostic: how complete the kernel supports are next to the body and next to the floor.
 //!
-//!     cargo run --release --example kernel_sum_probe -- [numerics.dx=0.01 ...]
+//!     cargo run --release --example kernel_sum_probe -- [--scene FILE] [--until T] [numerics.dx=0.01 ...]
 //!
-//! For the fluid particles of `scenes/buoyancy.toml` at t = 0 (a cylinder at rest in still water), the
+//! For the fluid particles of `scenes/buoyancy.toml` (or FILE) at t = 0 (or after running to T s: the
+//! arrangement the flow and shifting have made next to a moving body), the
 //! mean |Σⱼ Vⱼ ∇W̃ᵢⱼ| · dx (pressure-gradient kernel) and |Σⱼ Vⱼ ∇Wᵢⱼ| · dx (smoothing kernel) over all
 //! neighbours, binned by distance to the body's surface (particles at least 6 dx from the walls and the
 //! floor) and to the floor (at least 6 dx from the body and the side walls). Zero for a complete
@@ -14,18 +15,34 @@ use nalgebra::Vector2;
 use plunge::{Scene, Simulation};
 
 fn main() {
-    let overrides: Vec<String> = std::env::args().skip(1).collect();
-    let text = include_str!("../scenes/buoyancy.toml");
-    let scene = Scene::from_toml_with_overrides(text, &overrides).unwrap();
-    let sim = Simulation::new(scene).unwrap();
+    let mut overrides: Vec<String> = Vec::new();
+    let mut scene_file = None;
+    let mut until = 0.0;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--scene" => scene_file = args.next(),
+            "--until" => until = args.next().and_then(|t| t.parse().ok()).expect("--until T"),
+            _ => overrides.push(a),
+        }
+    }
+    let text = match &scene_file {
+        Some(f) => std::fs::read_to_string(f).expect("scene file"),
+        None => include_str!("../scenes/buoyancy.toml").to_string(),
+    };
+    let scene = Scene::from_toml_with_overrides(&text, &overrides).unwrap();
+    let mut sim = Simulation::new(scene).unwrap();
+    if until > 0.0 {
+        sim.advance_to(until).unwrap();
+    }
     let lists = sim.neighbour_lists();
     let p = sim.particles();
     let s = sim.scene();
     let dx = s.numerics.dx;
     let v = dx * dx;
     println!("dx = {dx} m, {} fluid particles", p.fluid_count);
-    let b = s.body.as_ref().unwrap();
-    let (c, r) = (Vector2::new(b.center[0], b.center[1]), b.radius);
+    let b = sim.body().unwrap();
+    let (c, r) = (b.center, b.radius);
     // Per bin of distance (in dx): Σ |Σ V∇W̃|·dx, Σ |Σ V∇W|·dx, count.
     let mut body_bins = [(0.0, 0.0, 0usize); 6];
     let mut floor_bins = [(0.0, 0.0, 0usize); 6];

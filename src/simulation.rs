@@ -501,7 +501,15 @@ impl Simulation {
         });
         // 2. The free surface (∇·r below a threshold) and its given pressure.
         let surface = timings.time(Pass::FreeSurface, || {
-            detect_free_surface(&ctx, &nl.fluid, previous.gradient, body_start)
+            let disc = st.body.as_ref().map(|b| (b.center, b.radius));
+            detect_free_surface(
+                &ctx,
+                &nl.fluid,
+                previous.gradient,
+                body_start,
+                &positions,
+                disc,
+            )
         });
         // 3. Prediction u* = u + Δt (g + ν∇²u + repulsion).
         let prediction = timings.time(Pass::Prediction, || {

@@ -129,6 +129,13 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          settled wall loads and feeds the water energy (docs/validation.md); 0 uses the divergence alone",
     ),
     key(
+        "numerics.density_near_body",
+        "",
+        "the density the density-invariant source measures where the body is in reach: `rest` (ρ₀, the \
+         source off there) or `disc_integral` (the sum over fluid and walls, the body's share of the \
+         support the kernel's integral over its disc)",
+    ),
+    key(
         "numerics.added_mass_refresh",
         "",
         "a free body re-solves the pressure responses to its acceleration (added mass) every this many \

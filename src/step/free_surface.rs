@@ -1,6 +1,7 @@
 //! Pass 2: the free surface, from the divergence of position, and what the surface particles carry.
 
 use super::StepContext;
+use crate::scene::DensityNearBody;
 use crate::solver::neighbour_search::NeighbourLists;
 use nalgebra::Vector2;
 use rayon::prelude::*;
@@ -30,16 +31,23 @@ pub struct SurfaceDetection {
 /// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
 /// exactly. The surface particles' pressure comes from `previous_gradient`, last step's ∇p.
 ///
-/// Within a kernel support of the free surface, and where the support holds a body particle (index ≥
-/// `body_start`), the density is taken as ρ₀ (see [`surface_band_at_rest_density`]): for the body, the
-/// body's rings are not on the fluid's lattice, so the sum there is biased (a fixed cylinder in still
-/// water with γ = 0.02 and the density measured up to the body: the water rose by 0.88 J/m of potential
-/// energy within 0.3 s, dx = 10 mm, while the still tank stayed within 0.04 J/m).
+/// Within a kernel support of the free surface the density is taken as ρ₀ (see
+/// [`surface_band_at_rest_density`]). Where the support holds a body particle (index ≥ `body_start`),
+/// with `numerics.density_near_body = "rest"` (the default) also: the body's rings are not on the
+/// fluid's lattice, so the plain sum there is biased (a fixed cylinder in still water with γ = 0.02 and
+/// the density measured up to the body: the water rose by 0.88 J/m of potential energy within 0.3 s, dx
+/// = 10 mm, while the still tank stayed within 0.04 J/m). With `"disc_integral"` the body particles are
+/// left out of the sum and their share replaced by the kernel's integral over the body's disc,
+/// ρᵢ = ρ₀ Σ_{fluid, walls} Wᵢⱼ / ((Σ_lattice W − ∫_disc W / dx²) m(δᵢ)), with m(δ) the quadrature factor
+/// of one-sided lattice sums at δ from the surface ([`crate::kernel::SmoothingKernel::half_lattice_factors`]: 1.017 /
+/// 1.009 / 1.0004 in the first three rows): a row of fluid dx/2 off a flat surface then reads ρ₀.
 pub fn detect_free_surface(
     ctx: &StepContext,
     neighbours: &NeighbourLists,
     previous_gradient: &[Vector2<f64>],
     body_start: usize,
+    positions: &[Vector2<f64>],
+    body_disc: Option<(Vector2<f64>, f64)>,
 ) -> SurfaceDetection {
     let lattice_sum = ctx.lattice_sum;
     let fluid_count = previous_gradient.len();
@@ -48,20 +56,53 @@ pub fn detect_free_surface(
     let self_weight = ctx.kernels.smoothing.value(0.0);
     let (volume, rest_density) = (ctx.volume, ctx.rest_density);
     let with_density = ctx.numerics.density_invariance > 0.0;
+    let disc = body_disc.filter(|_| {
+        with_density && ctx.numerics.density_near_body == DensityNearBody::DiscIntegral
+    });
+    let kernel = &ctx.kernels.smoothing;
+    let factors = if disc.is_some() {
+        kernel.half_lattice_factors(ctx.dx)
+    } else {
+        Vec::new()
+    };
+    let dx = ctx.dx;
+    let factor_at = |depth: f64| {
+        let k = (depth / dx - 0.5).max(0.0);
+        let (k0, frac) = (k.floor() as usize, k.fract());
+        let at = |k: usize| factors.get(k).copied().unwrap_or(1.0);
+        at(k0) * (1.0 - frac) + at(k0 + 1) * frac
+    };
     let (density, divergence_r): (Vec<Option<f64>>, Vec<f64>) = (0..fluid_count)
         .into_par_iter()
         .map(|i| {
             let mut sum_w = self_weight;
             let mut div_r = 0.0;
             let mut near_body = false;
+            let mut sum_w_body = 0.0;
             for nb in neighbours.of(i) {
                 sum_w += nb.w;
                 div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
-                near_body |= nb.j as usize >= body_start;
+                if nb.j as usize >= body_start {
+                    near_body = true;
+                    sum_w_body += nb.w;
+                }
             }
-            // Where the support holds a body particle there is no density to measure (ρ₀ is set below,
-            // with the surface band).
-            let rho = (!near_body).then(|| rest_density * sum_w / lattice_sum);
+            let rho = match disc {
+                // The body's share of the support is the kernel's integral over its disc; a particle
+                // with more than half its support in the disc (at or inside the surface, which the
+                // safety net is about to undo) has no density worth measuring.
+                Some((centre, radius)) if near_body => {
+                    let distance = (positions[i] - centre).norm();
+                    let taken = kernel.integral_over_disk(distance, radius) / volume;
+                    let m = factor_at(distance - radius);
+                    (distance > radius && taken < 0.5 * lattice_sum)
+                        .then(|| rest_density * (sum_w - sum_w_body) / ((lattice_sum - taken) * m))
+                }
+                Some(_) => Some(rest_density * sum_w / lattice_sum),
+                // Where the support holds a body particle there is no density to measure (ρ₀ is set
+                // below, with the surface band).
+                None => (!near_body).then(|| rest_density * sum_w / lattice_sum),
+            };
             (rho, div_r)
         })
         .unzip();
