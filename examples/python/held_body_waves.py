@@ -9,7 +9,7 @@ For each half second of the hold it prints the standard deviation of `force_mean
 buoyancy ρgπr², split into the part slower than --split Hz (a moving mean over 1/split s: the waves) and
 the rest (particle noise).
 
-    .venv/bin/python examples/python/held_body_waves.py [--dx 0.01] [--t-end 2.5]
+    .venv/bin/python examples/python/held_body_waves.py [--dx 0.01] [--t-end 2.5] [--scene FILE]
 
 Writes OUT/held_body_waves.csv (t, y, force_mean_y) and OUT/summary.json; OUT defaults to
 out/examples/held_body_waves_dx<dx>.
@@ -75,14 +75,16 @@ def main(argv=None):
     ap.add_argument("--split", type=float, default=20.0, help="slow/fast split frequency, Hz (20)")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--fmu")
+    ap.add_argument("--scene", type=Path, help="a scene file for the FMU's `scene` parameter (its numerics)")
     ap.add_argument("--out", type=Path)
     args = ap.parse_args(argv)
     out = args.out or ROOT / "out" / "examples" / f"held_body_waves_dx{args.dx:g}"
     out.mkdir(parents=True, exist_ok=True)
     # The controller's reference: from 5 mm above the water to --depth under it, starting at 0.05 s.
     reference = Reference(SURFACE + RADIUS + 0.005, SURFACE - args.depth, 0.05, args.lower_time)
+    parameters = {"scene": str(args.scene.resolve())} if args.scene else None
     result = plunge.forced_motion(trajectory(reference), args.t_end, args.dx, args.step, threads=args.threads,
-                                  fmu=args.fmu, x=args.x)
+                                  fmu=args.fmu, x=args.x, parameters=parameters)
     t, y, force = result["t"], result["y"], result["force_mean_y"]
     buoyancy = plunge.WATER_DENSITY * plunge.GRAVITY * math.pi * RADIUS**2
     hold_start = 0.05 + args.lower_time + 0.3
