@@ -5,14 +5,14 @@ use crate::error::{SceneError, SimulationError};
 use crate::kernel::KernelPair;
 use crate::particles::{ParticleKind, Particles, WallSide};
 use crate::rigid_body::{PrescribedKinematics, RigidBody};
-use crate::scene::{BodyMotion, Scene};
+use crate::scene::{BodyMotion, DensityNearBody, Scene};
 use crate::solver::neighbour_search::{build_neighbour_lists, CellGrid, NeighbourLists};
 use crate::step::body::{check_inside, move_body, place_body_particles};
 use crate::step::context::numerical_viscosity;
 use crate::step::correction::{correct_velocities, move_particles, Correction};
 use crate::step::divergence::velocity_divergence;
 use crate::step::energy_budget::{BudgetProbe, EnergyBudget, MovingPass};
-use crate::step::free_surface::{detect_free_surface, SurfaceDetection};
+use crate::step::free_surface::{detect_free_surface, BodyDisc, SurfaceDetection};
 use crate::step::neighbours::{find_neighbours, Neighbours};
 use crate::step::prediction::{predict_velocities, repulsion_accelerations, Prediction, Repulsion};
 use crate::step::pressure::{solve_pressure, PressureInputs, PressureOutcome, PreviousStep};
@@ -115,6 +115,9 @@ pub struct Simulation {
     /// Σⱼ Wᵢⱼ over the initial square lattice, 1/m² (see [`crate::kernel::SmoothingKernel::lattice_sum`]):
     /// the summation density is ρ₀ Σⱼ Wᵢⱼ / this, exactly ρ₀ inside the lattice at t = 0.
     lattice_sum: f64,
+    /// [`crate::kernel::SmoothingKernel::half_lattice_factors`] of the spacing, with
+    /// `numerics.density_near_body = "disc_integral"` (empty otherwise).
+    half_lattice_factors: Vec<f64>,
     state: SimulationState,
     pool: WorkerPool,
     /// Estimate the added mass of a prescribed body at the last sub-step of each `advance_to`.
@@ -176,6 +179,10 @@ impl Simulation {
             + 0.5 * dx;
         let free_body = body.as_ref().is_some_and(|b| b.motion == BodyMotion::Free);
         let lattice_sum = kernels.smoothing.lattice_sum(dx);
+        let half_lattice_factors = match scene.numerics.density_near_body {
+            DensityNearBody::DiscIntegral => kernels.smoothing.half_lattice_factors(dx),
+            DensityNearBody::Rest => Vec::new(),
+        };
         let n = particles.len();
         let state = SimulationState {
             time: 0.0,
@@ -206,6 +213,7 @@ impl Simulation {
             dx,
             initial_fluid_height,
             lattice_sum,
+            half_lattice_factors,
             state,
             pool,
             added_mass_estimation: false,
@@ -487,6 +495,7 @@ impl Simulation {
         let repulsion = Repulsion::new(&self.scene.free_surface, ctx.dx, body_start);
         let estimate_added_mass = self.estimate_added_mass_now;
         let (timings, st) = (&mut self.timings, &mut self.state);
+        let half_lattice_factors = &self.half_lattice_factors[..];
         let p = &st.particles;
         let nf = p.fluid_count;
         let positions = p.position.clone();
@@ -501,15 +510,13 @@ impl Simulation {
         });
         // 2. The free surface (∇·r below a threshold) and its given pressure.
         let surface = timings.time(Pass::FreeSurface, || {
-            let disc = st.body.as_ref().map(|b| (b.center, b.radius));
-            detect_free_surface(
-                &ctx,
-                &nl.fluid,
-                previous.gradient,
-                body_start,
-                &positions,
-                disc,
-            )
+            let disc = st.body.as_ref().map(|b| BodyDisc {
+                centre: b.center,
+                radius: b.radius,
+                positions: &positions,
+                half_lattice_factors,
+            });
+            detect_free_surface(&ctx, &nl.fluid, previous.gradient, body_start, disc)
         });
         // 3. Prediction u* = u + Δt (g + ν∇²u + repulsion).
         let prediction = timings.time(Pass::Prediction, || {

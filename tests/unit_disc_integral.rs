@@ -35,7 +35,7 @@ fn the_disc_integral_matches_an_area_sum_at_every_distance_and_for_both_kernels(
         // Inside the disc, across its surface, and out of reach.
         for k in 0..=24 {
             let d = radius - reach + k as f64 * (2.0 * reach / 20.0);
-            let gauss = kernel.integral_over_disk(d, radius);
+            let gauss = kernel.integral_over_disc(d, radius);
             let area = brute_force(&kernel, d, radius, 1600);
             assert!(
                 (gauss - area).abs() < 2e-4,
@@ -43,12 +43,12 @@ fn the_disc_integral_matches_an_area_sum_at_every_distance_and_for_both_kernels(
             );
         }
         // The full kernel inside a large disc, nothing past its reach, half of it on a flat surface.
-        assert!((kernel.integral_over_disk(0.0, 1.0) - 1.0).abs() < 1e-6);
+        assert!((kernel.integral_over_disc(0.0, 1.0) - 1.0).abs() < 1e-6);
         assert_eq!(
-            kernel.integral_over_disk(radius + reach + 1e-9, radius),
+            kernel.integral_over_disc(radius + reach + 1e-9, radius),
             0.0
         );
-        let flat = kernel.integral_over_disk(1e3, 1e3);
+        let flat = kernel.integral_over_disc(1e3, 1e3);
         assert!(
             (flat - 0.5).abs() < 1e-4,
             "{choice:?}: on a flat surface {flat}"

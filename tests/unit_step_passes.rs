@@ -95,14 +95,7 @@ fn free_surface_of_water_at_rest_in_a_basin_is_exactly_its_top_row() {
     let nl = find_neighbours(&kernels, &positions, nf);
     // At rest ∇p = ρ₀ g, pointing down.
     let hydrostatic = vec![Vector2::new(0.0, -1000.0 * 9.81); nf];
-    let surface = detect_free_surface(
-        &ctx,
-        &nl.fluid,
-        &hydrostatic,
-        positions.len(),
-        &positions,
-        None,
-    );
+    let surface = detect_free_surface(&ctx, &nl.fluid, &hydrostatic, positions.len(), None);
     for i in 0..nf {
         let top = i / columns == rows - 1;
         assert_eq!(

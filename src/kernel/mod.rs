@@ -1,7 +1,7 @@
 //! Smoothing kernels in 2D: the quartic (M5) spline, the Wendland C2 kernel, and a kernel with a
 //! monotone first derivative used for the pressure gradient.
 
-mod disk_integral;
+mod disc_integral;
 mod monotone_cubic_kernel;
 mod quartic_spline_kernel;
 mod wendland_c2_kernel;

@@ -26,6 +26,27 @@ pub struct SurfaceDetection {
     pub pressure: Vec<f64>,
 }
 
+/// The body's disc, for `numerics.density_near_body = "disc_integral"`.
+pub struct BodyDisc<'a> {
+    pub centre: Vector2<f64>,
+    pub radius: f64,
+    /// Start-of-step positions of all particles.
+    pub positions: &'a [Vector2<f64>],
+    /// [`crate::kernel::SmoothingKernel::half_lattice_factors`] of the scene's spacing.
+    pub half_lattice_factors: &'a [f64],
+}
+
+impl BodyDisc<'_> {
+    /// m(δ): the half-lattice factors, linear between their rows at (k + ½) dx, the first one nearer the
+    /// surface, 1 beyond the last.
+    fn factor_at(&self, depth: f64, dx: f64) -> f64 {
+        let k = (depth / dx - 0.5).max(0.0);
+        let (k0, frac) = (k.floor() as usize, k.fract());
+        let at = |k: usize| self.half_lattice_factors.get(k).copied().unwrap_or(1.0);
+        at(k0) * (1.0 - frac) + at(k0 + 1) * frac
+    }
+}
+
 /// Detects the free surface as ∇·rᵢ < `numerics.free_surface_threshold` (Lee et al. 2008, J. Comput.
 /// Phys. 227:8417) and, when the density-invariant source is on, measures the summation density
 /// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
@@ -46,8 +67,7 @@ pub fn detect_free_surface(
     neighbours: &NeighbourLists,
     previous_gradient: &[Vector2<f64>],
     body_start: usize,
-    positions: &[Vector2<f64>],
-    body_disc: Option<(Vector2<f64>, f64)>,
+    body_disc: Option<BodyDisc>,
 ) -> SurfaceDetection {
     let lattice_sum = ctx.lattice_sum;
     let fluid_count = previous_gradient.len();
@@ -60,18 +80,7 @@ pub fn detect_free_surface(
         with_density && ctx.numerics.density_near_body == DensityNearBody::DiscIntegral
     });
     let kernel = &ctx.kernels.smoothing;
-    let factors = if disc.is_some() {
-        kernel.half_lattice_factors(ctx.dx)
-    } else {
-        Vec::new()
-    };
     let dx = ctx.dx;
-    let factor_at = |depth: f64| {
-        let k = (depth / dx - 0.5).max(0.0);
-        let (k0, frac) = (k.floor() as usize, k.fract());
-        let at = |k: usize| factors.get(k).copied().unwrap_or(1.0);
-        at(k0) * (1.0 - frac) + at(k0 + 1) * frac
-    };
     let (density, divergence_r): (Vec<Option<f64>>, Vec<f64>) = (0..fluid_count)
         .into_par_iter()
         .map(|i| {
@@ -87,14 +96,15 @@ pub fn detect_free_surface(
                     sum_w_body += nb.w;
                 }
             }
-            let rho = match disc {
+            let rho = match &disc {
                 // The body's share of the support is the kernel's integral over its disc; a particle
                 // with more than half its support in the disc (at or inside the surface, which the
                 // safety net is about to undo) has no density worth measuring.
-                Some((centre, radius)) if near_body => {
-                    let distance = (positions[i] - centre).norm();
-                    let taken = kernel.integral_over_disk(distance, radius) / volume;
-                    let m = factor_at(distance - radius);
+                Some(d) if near_body => {
+                    let (centre, radius) = (d.centre, d.radius);
+                    let distance = (d.positions[i] - centre).norm();
+                    let taken = kernel.integral_over_disc(distance, radius) / volume;
+                    let m = d.factor_at(distance - radius, dx);
                     (distance > radius && taken < 0.5 * lattice_sum)
                         .then(|| rest_density * (sum_w - sum_w_body) / ((lattice_sum - taken) * m))
                 }

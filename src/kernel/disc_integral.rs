@@ -44,7 +44,7 @@ impl SmoothingKernel {
     /// that lies in the disc ([`arc_inside_disc`]). L has kinks at s = |R − d| and R + d, so the integral
     /// is taken by Gauss–Legendre between them (8 points on each of 4 pieces of every stretch). Zero
     /// when the disc is out of reach, the kernel's full integral (1) when the support lies inside it.
-    pub fn integral_over_disk(&self, distance: f64, radius: f64) -> f64 {
+    pub fn integral_over_disc(&self, distance: f64, radius: f64) -> f64 {
         let support = self.support_radius();
         let mut knots = [0.0, (radius - distance).abs(), radius + distance, support];
         knots.iter_mut().for_each(|k| *k = k.min(support));
@@ -66,9 +66,7 @@ impl SmoothingKernel {
         }
         total
     }
-}
 
-impl SmoothingKernel {
     /// The one-sided kernel sums' quadrature factor m(δ) next to a flat boundary, for δ = (k + ½) dx,
     /// k = 0, 1, …: Σⱼ W over a half-lattice of spacing dx whose first row is at δ from the boundary,
     /// over the same sum's continuous counterpart Σ_lattice W − ∫_beyond W / dx². 1 far from it.
@@ -86,7 +84,7 @@ impl SmoothingKernel {
                         sum += self.value((a as f64 * dx).hypot(y));
                     }
                 }
-                let beyond = self.integral_over_disk(far + depth, far) / (dx * dx);
+                let beyond = self.integral_over_disc(far + depth, far) / (dx * dx);
                 sum / (lattice - beyond)
             })
             .collect()
