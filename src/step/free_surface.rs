@@ -60,8 +60,9 @@ impl BodyDisc<'_> {
 /// = 10 mm, while the still tank stayed within 0.04 J/m). With `"disc_integral"` the body particles are
 /// left out of the sum and their share replaced by the kernel's integral over the body's disc,
 /// ρᵢ = ρ₀ Σ_{fluid, walls} Wᵢⱼ / ((Σ_lattice W − ∫_disc W / dx²) m(δᵢ)), with m(δ) the quadrature factor
-/// of one-sided lattice sums at δ from the surface ([`crate::kernel::SmoothingKernel::half_lattice_factors`]: 1.017 /
-/// 1.009 / 1.0004 in the first three rows): a row of fluid dx/2 off a flat surface then reads ρ₀.
+/// of one-sided lattice sums at δ from the surface
+/// ([`crate::kernel::SmoothingKernel::half_lattice_factors`]: 1.017 / 1.009 / 1.0004 in the first three
+/// rows): a row of fluid dx/2 off a flat surface then reads ρ₀.
 pub fn detect_free_surface(
     ctx: &StepContext,
     neighbours: &NeighbourLists,
