@@ -1,6 +1,6 @@
 //! A simulation: the scene, its particles and body, and the projection step that advances them.
 
-use crate::boundary::{body_ring_offsets, layer_count, layout_basin};
+use crate::boundary::{body_ring_offsets, body_sites, in_water, layer_count, layout_basin};
 use crate::error::{SceneError, SimulationError};
 use crate::kernel::KernelPair;
 use crate::particles::{ParticleKind, Particles, WallSide};
@@ -140,9 +140,12 @@ impl Simulation {
         let kernels = KernelPair::new(scene.numerics.kernel, h);
         let layers = layer_count(kernels.search_radius(), dx);
         let body = scene.body.as_ref().map(RigidBody::new);
+        let taken = body.as_ref().map_or_else(Default::default, |b| {
+            body_sites(b.center, b.radius, dx, &|p| in_water(&scene.basin, p))
+        });
         let excluded = |p: Vector2<f64>| {
-            body.as_ref()
-                .is_some_and(|b| (p - b.center).norm() < b.radius)
+            let site = ((p.x / dx).floor() as i64, (p.y / dx).floor() as i64);
+            taken.contains(&site)
         };
         let mut particles = layout_basin(&scene, layers, &excluded);
         let mut body = body;

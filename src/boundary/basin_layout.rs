@@ -1,5 +1,5 @@
 use crate::particles::{ParticleKind, Particles, WallSide};
-use crate::scene::Scene;
+use crate::scene::{Basin, Scene};
 use nalgebra::Vector2;
 
 /// Number of boundary layers (boundary particle plus virtual particles) that complete a kernel of
@@ -24,17 +24,10 @@ pub fn layout_basin(
     let mut particles = Particles::default();
     let nx = (basin.width / dx).round() as i64;
     let ny = (basin.height / dx).round() as i64;
-    let in_water = |p: Vector2<f64>| {
-        p.y < basin.water_depth
-            || basin
-                .water_blocks
-                .iter()
-                .any(|b| p.x > b.x[0] && p.x < b.x[1] && p.y > b.y[0] && p.y < b.y[1])
-    };
     for j in 0..ny {
         for i in 0..nx {
             let p = Vector2::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-            if p.x < basin.width && in_water(p) && !excluded(p) {
+            if in_water(basin, p) && !excluded(p) {
                 particles.push(ParticleKind::Fluid, p, 0, Vector2::zeros(), WallSide::None);
             }
         }
@@ -77,4 +70,17 @@ pub fn layout_basin(
     }
     particles.body_start = particles.len();
     particles
+}
+
+/// Whether the initial water fills the point: inside the basin's width, below the water depth or in one of
+/// the water blocks.
+pub fn in_water(basin: &Basin, p: Vector2<f64>) -> bool {
+    p.x > 0.0
+        && p.x < basin.width
+        && p.y > 0.0
+        && (p.y < basin.water_depth
+            || basin
+                .water_blocks
+                .iter()
+                .any(|b| p.x > b.x[0] && p.x < b.x[1] && p.y > b.y[0] && p.y < b.y[1]))
 }
