@@ -68,7 +68,9 @@ fn with_separation_the_entry_is_braked_harder_than_with_water_held_on_the_body()
 /// the Neumann extrapolation used to press on the dry surface with ρ₀ |g − a| dx, a load proportional to
 /// the body's own acceleration: the body (0.95 kg/m) was thrown back out at 1.7 m/s by 0.04 s under loads
 /// of 1 000 N/m. Such a surface now takes the given pressure (p = 0) and the body keeps sinking, braked
-/// by buoyancy.
+/// by buoyancy. One load peak is left, over a few steps at 33 ms: 154 N/m with the density source off next
+/// to the body (`density_near_body = "rest"`), 219 N/m with it (the default since 2026-12-17); the bound
+/// of 300 N/m keeps it well apart from the 1 000 N/m of a body thrown out.
 #[test]
 fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
     let text = include_str!("../scenes/greenhow_lin_rho500.toml");
@@ -104,7 +106,7 @@ fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
         b.velocity.y
     );
     assert!(
-        largest_load < 200.0,
+        largest_load < 300.0,
         "a load of {largest_load:.0} N/m on a body of {:.2} kg/m",
         b.mass
     );

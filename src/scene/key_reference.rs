@@ -131,9 +131,10 @@ pub const SCENE_KEYS: &[SceneKey] = &[
     key(
         "numerics.density_near_body",
         "",
-        "the density the density-invariant source measures where the body is in reach: `rest` (ρ₀, the \
-         source off there) or `disc_integral` (the sum over fluid and walls, the body's share of the \
-         support the kernel's integral over its disc)",
+        "the density the density-invariant source measures where the body is in reach: `disc_integral` \
+         (the sum over fluid and walls, the body's share of the support the kernel's integral over its disc; \
+         holds the water's volume next to a moving body) or `rest` (ρ₀, the source off there; the default \
+         up to 2026-12-17)",
     ),
     key(
         "numerics.added_mass_refresh",

@@ -91,13 +91,13 @@ pub enum BodyForce {
 pub enum DensityNearBody {
     /// ρ₀: the source is off there, since the body's rings do not complete the kernel sum as the walls'
     /// layers do. The water next to a moving body is then free to spread (docs/validation.md, "The
-    /// volume next to a moving body").
-    #[default]
+    /// volume next to a moving body"). The default up to 2026-12-17.
     Rest,
     /// ρ₀ Σⱼ Wᵢⱼ / ((Σ_lattice W − ∫_disc W / dx²) m(δ)) over the fluid and wall particles only: the
     /// body's part of the support is the kernel's exact integral over its disc (the renormalisation of
     /// semi-analytical walls, Ferrand et al. 2013, Int. J. Numer. Meth. Fluids 71:446), m(δ) the
-    /// one-sided lattice sums' quadrature factor at δ from the surface.
+    /// one-sided lattice sums' quadrature factor at δ from the surface. The default.
+    #[default]
     DiscIntegral,
 }
 
@@ -168,8 +168,8 @@ pub struct Numerics {
     /// the repulsion on all close pairs) the settled wall load of that drop is within 0.3 % and the
     /// sloshing tank's energy only falls (docs/validation.md).
     pub density_invariance: f64,
-    /// The density the density-invariant source measures next to the body: `rest` (ρ₀, the source off
-    /// there; default) or `disc_integral` (the kernel sum completed by the integral over the body's disc).
+    /// The density the density-invariant source measures next to the body: `disc_integral` (the kernel
+    /// sum completed by the integral over the body's disc; default) or `rest` (ρ₀, the source off there).
     pub density_near_body: DensityNearBody,
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
     /// many steps and reuses them in between; 1 solves them every step (default 4).
@@ -234,7 +234,7 @@ impl Default for Numerics {
             ilu_blocks: 4,
             ppe_max_iterations: 2000,
             density_invariance: 0.02,
-            density_near_body: DensityNearBody::Rest,
+            density_near_body: DensityNearBody::DiscIntegral,
             added_mass_refresh: 4,
             response_tolerance: 1e-3,
             artificial_viscosity: 0.005,
