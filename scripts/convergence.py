@@ -36,6 +36,9 @@ TITLE = "## Convergence in Δt and dx, and the driven cylinder"
 spec = importlib.util.spec_from_file_location("driven", ROOT / "scripts" / "driven_cylinder.py")
 driven = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(driven)
+spec = importlib.util.spec_from_file_location("transient", ROOT / "scripts" / "potential_flow_transient.py")
+transient = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(transient)
 
 
 def load_curve(path):
@@ -98,7 +101,9 @@ def driven_runs(plunge, spacings, fresh):
                 periods = driven.fit_periods(ts, axis, frequency, 0.055)
                 en = driven.energy(ts)
                 later = periods[1:]
-                rows.append(dict(dx=dx, axis=axis, f=frequency,
+                reference = {p["period"]: p["Ca"] for p in transient.reference_periods(axis, frequency)}
+                off = max(abs(p["Ca"] / reference[p["period"]] - 1) for p in later)
+                rows.append(dict(dx=dx, axis=axis, f=frequency, transient_off=off,
                                  worst=max(p["unexplained"] for p in later),
                                  ca=np.mean([p["Ca"] for p in later]),
                                  ca_spread=np.std([p["Ca"] for p in later]),
@@ -197,14 +202,18 @@ def section(table, bem, exp, study, driven_rows, pf, image, commit):
               "### The driven cylinder: centre (0.5, 0.15) m, 1 cm amplitude, 10 periods", "",
               "Potential flow (scripts/potential_flow_added_mass.py, boundary elements in this basin, linearised free "
               "surface): Ca_x = {:.3f} / {:.3f}, Ca_y = {:.3f} / {:.3f} at 3 / 2 Hz ({:.3f}, {:.3f} in the "
-              "high-frequency limit φ = 0).".format(pf[3.0][0], pf[2.0][0], pf[3.0][1], pf[2.0][1], pf["inf"][0],
-                                                     pf["inf"][1]), "",
-              "dx [mm] | axis | f [Hz] | Ca (mean of periods 2–10 ± std) | worst unexplained fraction, periods 2–10 | "
+              "high-frequency limit φ = 0). These are the periodic state's; the runs start from rest, and in the closed "
+              "basin the sloshing the start sets off never dies out, so the reference for Ca period by period is the "
+              "same fit applied to the linear potential-flow force of the same start (scripts/potential_flow_transient.py, "
+              "boundary elements with the linearised free surface stepped in time).".format(
+                  pf[3.0][0], pf[2.0][0], pf[3.0][1], pf[2.0][1], pf["inf"][0], pf["inf"][1]), "",
+              "dx [mm] | axis | f [Hz] | Ca (mean of periods 2–10 ± std) | Ca's largest difference from the transient "
+              "reference, periods 2–10 | worst unexplained fraction, periods 2–10 | "
               "max of fluid energy change − body work [J/m] (at t) | unexplained per period",
-              "---: | --- | ---: | ---: | ---: | ---: | ---"]
+              "---: | --- | ---: | ---: | ---: | ---: | ---: | ---"]
     for r in driven_rows:
         lines.append(f"{r['dx']:g} | {r['axis']} | {r['f']:g} | {r['ca']:.3f} ± {r['ca_spread']:.3f} | "
-                     f"{r['worst']:.3f} | {r['excess']:+.3f} ({r['excess_t']:.2f} s) | "
+                     f"{100 * r['transient_off']:.1f} % | {r['worst']:.3f} | {r['excess']:+.3f} ({r['excess_t']:.2f} s) | "
                      + " ".join(f"{u:.2f}" for u in r["per_period"]))
     return lines + [""]
 
