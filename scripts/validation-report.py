@@ -10,6 +10,8 @@ import shutil
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The first heading of docs/validation.md that this script does not write.
+KEPT_FROM = "## Convergence in Δt and dx, and the driven cylinder"
 RUNS = os.path.join(ROOT, "out", "validation")
 DOCS = os.path.join(ROOT, "docs")
 IMAGES = os.path.join(DOCS, "images")
@@ -210,8 +212,18 @@ def main():
             out += [f"## Wall load after the waves (mean right-wall load over the last second of a 3 s run){title}", "",
                     "density | " + COST_HEADER + " | t reached [s] | mean load [N/m] | ρg(d + Δd)²/2 [N/m] | error", "--- | " * 12 + "---", *rows, ""]
 
-    with open(os.path.join(DOCS, "validation.md"), "w") as f:
-        f.write("\n".join(out) + "\n")
+    # The page goes on after these tables with scripts/convergence.py's section and the hand-written
+    # analyses: keep everything from the first of them on.
+    path = os.path.join(DOCS, "validation.md")
+    rest = ""
+    if os.path.exists(path):
+        with open(path) as f:
+            old = f.read()
+        start = old.find(KEPT_FROM)
+        if start >= 0:
+            rest = old[start:]
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n" + rest)
     print("wrote docs/validation.md")
 
 
