@@ -152,12 +152,18 @@ def parser():
     return ap
 
 
+def fit(rows, args):
+    """driven_cylinder.fit_periods on simulate()'s rows (t, force, v, a)."""
+    a = args.axis
+    ts = {"t": rows[:, 0], f"force_{a}": rows[:, 1], f"body_v{a}": rows[:, 2], f"body_a{a}": rows[:, 3]}
+    return driven.fit_periods(ts, a, args.frequency, args.radius, args.density)
+
+
 def reference_periods(axis, frequency, periods=10):
-    """The fit per period (driven_cylinder.fit_periods) of the linear transient, default geometry."""
+    """The fit per period of the linear transient, default geometry."""
     args = parser().parse_args(["--axis", axis, "--frequency", str(frequency), "--periods", str(periods)])
     rows, _, _ = simulate(args)
-    ts = {"t": rows[:, 0], f"force_{axis}": rows[:, 1], f"body_v{axis}": rows[:, 2], f"body_a{axis}": rows[:, 3]}
-    return driven.fit_periods(ts, axis, frequency, args.radius, args.density)
+    return fit(rows, args)
 
 
 def main(argv=None):
@@ -170,9 +176,7 @@ def main(argv=None):
     modes = np.sort(eig.real)
     lowest = math.sqrt(modes[1]) / (2 * math.pi) if len(modes) > 1 and modes[1] > 0 else float("nan")
     unstable = modes[0] < -1e-6 * abs(modes[-1]) or np.max(np.abs(eig.imag)) > 1e-6 * abs(modes[-1])
-    ts = {"t": rows[:, 0], f"force_{args.axis}": rows[:, 1], f"body_v{args.axis}": rows[:, 2],
-          f"body_a{args.axis}": rows[:, 3]}
-    periods = driven.fit_periods(ts, args.axis, args.frequency, args.radius, args.density)
+    periods = fit(rows, args)
     k = (2 * math.pi * args.frequency) ** 2 / args.gravity
     center = tuple(args.center)
     periodic = bem.added_mass(center, args.radius, args.width, args.depth, args.panels, args.body_panels, k)

@@ -23,9 +23,7 @@ COARSE = ["--panels", "5e-3", "--body-panels", "128"]
 def case(*argv):
     args = transient.parser().parse_args(list(argv) + COARSE)
     rows, ca_inf, eig = transient.simulate(args)
-    ts = {"t": rows[:, 0], f"force_{args.axis}": rows[:, 1], f"body_v{args.axis}": rows[:, 2],
-          f"body_a{args.axis}": rows[:, 3]}
-    return args, transient.driven.fit_periods(ts, args.axis, args.frequency, args.radius), ca_inf, eig
+    return args, transient.fit(rows, args), ca_inf, eig
 
 
 def test_the_high_frequency_limit_is_the_periodic_solvers_with_phi_zero_on_the_surface():
