@@ -16,6 +16,7 @@ energy budget), and the section names them. Every figure is computed from the ru
 """
 import argparse
 import csv
+import functools
 import importlib.util
 import json
 import math
@@ -88,6 +89,12 @@ def greenhow_lin(plunge, cases, fresh):
     return table, bem, exp
 
 
+@functools.lru_cache(maxsize=None)
+def transient_ca(axis, frequency):
+    """Ca per period of linear potential flow from rest (the same at every dx: computed once per case)."""
+    return {p["period"]: p["Ca"] for p in transient.reference_periods(axis, frequency)}
+
+
 def driven_runs(plunge, spacings, fresh):
     rows = []
     for dx in spacings:
@@ -101,7 +108,7 @@ def driven_runs(plunge, spacings, fresh):
                 periods = driven.fit_periods(ts, axis, frequency, 0.055)
                 en = driven.energy(ts)
                 later = periods[1:]
-                reference = {p["period"]: p["Ca"] for p in transient.reference_periods(axis, frequency)}
+                reference = transient_ca(axis, frequency)
                 off = max(abs(p["Ca"] / reference[p["period"]] - 1) for p in later)
                 rows.append(dict(dx=dx, axis=axis, f=frequency, transient_off=off,
                                  worst=max(p["unexplained"] for p in later),

@@ -63,36 +63,53 @@ def influence(panels, normals):
     return gmat, hmat
 
 
-def added_mass(center, radius, width, depth, size, body_panels, k_surface, check=False):
-    """(Ca_x, Ca_y). k_surface = inf: φ = 0 on the free surface; a number: ∂φ/∂y = K φ there."""
+def basin_panels(center, radius, width, depth, size, body_panels, basin=True):
+    """Panels of the water's boundary: the circle (clockwise) and, with `basin`, the rectangle
+    (counter-clockwise: floor, right wall, free surface, left wall); their kinds ("body", "wall",
+    "surface"), the outward normals of the water and the lengths."""
     theta = np.linspace(0, 2 * math.pi, body_panels, endpoint=False)
     # The body traversed clockwise, so that the right-hand normal (out of the water) points into the body.
     circle = [(center[0] + radius * math.cos(-t), center[1] + radius * math.sin(-t)) for t in theta]
-    body = panels_of_polyline(circle, closed=True)
-    outer, kinds = [], []
-    if not check:
-        # The basin counter-clockwise: floor, right wall, free surface, left wall.
+    panels = panels_of_polyline(circle, closed=True)
+    kinds = ["body"] * len(panels)
+    if basin:
         for (a, b, kind) in [((0, 0), (width, 0), "wall"), ((width, 0), (width, depth), "wall"),
                              ((width, depth), (0, depth), "surface"), ((0, depth), (0, 0), "wall")]:
             pts = segment(a, b, size) + [b]
             for p in panels_of_polyline(pts, closed=False):
-                outer.append(p)
+                panels.append(p)
                 kinds.append(kind)
-    panels = body + outer
-    kinds = ["body"] * len(body) + kinds
     # Outward normal of the water: the right-hand normal of each panel for a counter-clockwise outer
     # boundary and a clockwise body.
     normals = np.array([[(b - a)[1], -(b - a)[0]] / np.linalg.norm(b - a) for a, b in panels])
     lengths = np.array([np.linalg.norm(b - a) for a, b in panels])
+    return panels, np.array(kinds), normals, lengths
+
+
+def add_basin_arguments(ap):
+    """The geometry and panel options shared with potential_flow_transient.py."""
+    ap.add_argument("--center", type=float, nargs=2, default=[0.5, 0.15])
+    ap.add_argument("--radius", type=float, default=0.055)
+    ap.add_argument("--width", type=float, default=1.0)
+    ap.add_argument("--depth", type=float, default=0.3)
+    ap.add_argument("--panels", type=float, default=2.5e-3, help="panel size on the basin, m")
+    ap.add_argument("--body-panels", type=int, default=256)
+
+
+def added_mass(center, radius, width, depth, size, body_panels, k_surface, check=False):
+    """(Ca_x, Ca_y). k_surface = inf: φ = 0 on the free surface; a number: ∂φ/∂y = K φ there."""
+    panels, kinds, normals, lengths = basin_panels(center, radius, width, depth, size, body_panels,
+                                                   basin=not check)
     gmat, hmat = influence(panels, normals)
     n = len(panels)
-    surface = np.array([k == "surface" for k in kinds])
+    surface = kinds == "surface"
+    body_sel = kinds == "body"
     result = []
     for axis in (0, 1):
         e = np.zeros(2)
         e[axis] = 1.0
         # Known ∂φ/∂n (out of the water): −e·n_b = e·n on the body (n = −n_b), 0 on walls.
-        q = np.where(np.array([k == "body" for k in kinds]), normals @ e, 0.0)
+        q = np.where(body_sel, normals @ e, 0.0)
         # ½ φ + H φ − G q = 0, unknowns φ (non-surface and, for finite K, surface) or q (surface, K = ∞).
         a = 0.5 * np.eye(n) + hmat
         rhs = gmat @ q
@@ -104,7 +121,6 @@ def added_mass(center, radius, width, depth, size, body_panels, k_surface, check
             a[:, surface] -= k_surface * gmat[:, surface]
         x = np.linalg.solve(a, rhs)
         phi = np.where(surface, 0.0 if math.isinf(k_surface) else x, x)
-        body_sel = np.array([k == "body" for k in kinds])
         n_b = -normals[body_sel]
         integral = np.sum(phi[body_sel] * (n_b @ e) * lengths[body_sel])
         result.append(-integral / (math.pi * radius**2))
@@ -113,13 +129,8 @@ def added_mass(center, radius, width, depth, size, body_panels, k_surface, check
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--center", type=float, nargs=2, default=[0.5, 0.15])
-    ap.add_argument("--radius", type=float, default=0.055)
-    ap.add_argument("--width", type=float, default=1.0)
-    ap.add_argument("--depth", type=float, default=0.3)
+    add_basin_arguments(ap)
     ap.add_argument("--frequency", type=float, default=3.0)
-    ap.add_argument("--panels", type=float, default=2.5e-3, help="panel size on the basin, m")
-    ap.add_argument("--body-panels", type=int, default=256)
     ap.add_argument("--check", action="store_true", help="isolated circle (Ca must be 1)")
     args = ap.parse_args()
     if args.check:

@@ -50,23 +50,6 @@ bem = load("potential_flow_added_mass")
 driven = load("driven_cylinder")
 
 
-def basin_panels(center, radius, width, depth, size, body_panels):
-    """Panels, their kinds, outward normals of the water and lengths (as potential_flow_added_mass.py)."""
-    theta = np.linspace(0, 2 * math.pi, body_panels, endpoint=False)
-    circle = [(center[0] + radius * math.cos(-t), center[1] + radius * math.sin(-t)) for t in theta]
-    panels = bem.panels_of_polyline(circle, closed=True)
-    kinds = ["body"] * len(panels)
-    for (a, b, kind) in [((0, 0), (width, 0), "wall"), ((width, 0), (width, depth), "wall"),
-                         ((width, depth), (0, depth), "surface"), ((0, depth), (0, 0), "wall")]:
-        pts = bem.segment(a, b, size) + [b]
-        for p in bem.panels_of_polyline(pts, closed=False):
-            panels.append(p)
-            kinds.append(kind)
-    normals = np.array([[(b - a)[1], -(b - a)[0]] / np.linalg.norm(b - a) for a, b in panels])
-    lengths = np.array([np.linalg.norm(b - a) for a, b in panels])
-    return panels, np.array(kinds), normals, lengths
-
-
 def linear_operators(panels, kinds, normals, e):
     """Q, q_U, P, p_U: ∂φ/∂y on the surface and φ on the body from φ_s and U (module docstring)."""
     gmat, hmat = bem.influence(panels, normals)
@@ -86,7 +69,7 @@ def linear_operators(panels, kinds, normals, e):
 def simulate(args):
     e = np.zeros(2)
     e["xy".index(args.axis)] = 1.0
-    panels, kinds, normals, lengths = basin_panels(args.center, args.radius, args.width, args.depth,
+    panels, kinds, normals, lengths = bem.basin_panels(args.center, args.radius, args.width, args.depth,
                                                    args.panels, args.body_panels)
     q_s, q_u, p_b, p_u = linear_operators(panels, kinds, normals, e)
     body = kinds == "body"
@@ -136,14 +119,9 @@ def parser():
     ap.add_argument("--frequency", type=float, default=3.0)
     ap.add_argument("--periods", type=int, default=10)
     ap.add_argument("--amplitude", type=float, default=0.01)
-    ap.add_argument("--center", type=float, nargs=2, default=[0.5, 0.15])
-    ap.add_argument("--radius", type=float, default=0.055)
-    ap.add_argument("--width", type=float, default=1.0)
-    ap.add_argument("--depth", type=float, default=0.3)
+    bem.add_basin_arguments(ap)
     ap.add_argument("--density", type=float, default=1000.0)
     ap.add_argument("--gravity", type=float, default=9.81)
-    ap.add_argument("--panels", type=float, default=2.5e-3, help="panel size on the basin, m")
-    ap.add_argument("--body-panels", type=int, default=256)
     ap.add_argument("--steps-per-period", type=int, default=200)
     ap.add_argument("--csv", type=Path, help="write t, force, v, a here")
     ap.add_argument("--run", type=Path, action="append", default=[],
