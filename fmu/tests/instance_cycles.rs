@@ -4,12 +4,15 @@
 //! Alone in its test binary so that the memory is this test's. scripts/robustness.sh runs the same binary under valgrind memcheck (`PLUNGE_CYCLES` and
 //! `PLUNGE_LOAD_CYCLES` set the counts).
 //!
-//! Why the highest over a hundred cycles, not the value at one cycle: the resident set toggles between
-//! levels about 1.1 MB apart from one cycle to the next (anonymous memory 1.0 / 2.2 / 3.2 MB, the mapped
-//! files steady at 5.1 MB; in either direction, with `malloc_trim(0)` as well: thread stacks and
-//! allocator caches that the next instance may or may not reuse). Compared at single cycles, runs gave
-//! −27 % to +41 % with no leak (valgrind finds none, scripts/robustness.sh); the highest level over a
-//! window is steady, and a leak raises it.
+//! How the resident set is read: with glibc's mmap threshold fixed at its default 128 kB
+//! (`mallopt(M_MMAP_THRESHOLD)`) and after `malloc_trim(0)`, the highest over a hundred cycles.
+//! Left to itself glibc raises the threshold to the largest block freed so far, and the blocks of
+//! a stepped instance then stay in the heap as free memory for a few cycles: readings jumped by
+//! 0.4–2 MB (+7 % to +35 % of 6.3 MB) one to four cycles after every stepped cycle, with no leak
+//! (valgrind finds none, scripts/robustness.sh), and the test failed on a clean CI run. With the
+//! threshold fixed and the free memory given back, what is read is what the process holds: the
+//! file-mapped part steady at 5.1 MB, the anonymous part 0.80 → 0.85 MB from cycle 100 to 1 000
+//! (allocator caches filling, slower and slower: 1.17 MB after 4 000 cycles).
 //! A leak grows without end: a serialized state at dx 20 mm is about 117 kB, so leaking one instance per
 //! cycle adds at least about 60 MB from cycle 500 to 1 000, and one state every tenth cycle about 6 MB.
 
@@ -21,6 +24,23 @@ fn resident_bytes() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
     let pages: u64 = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
     pages * 4096
+}
+
+extern "C" {
+    /// glibc (malloc.h): sets one of the allocator's parameters; returns 1 on success.
+    fn mallopt(param: std::ffi::c_int, value: std::ffi::c_int) -> std::ffi::c_int;
+    /// glibc (malloc.h): gives the free memory of every arena back to the system.
+    fn malloc_trim(pad: usize) -> std::ffi::c_int;
+}
+
+/// glibc's M_MMAP_THRESHOLD (malloc.h).
+const M_MMAP_THRESHOLD: std::ffi::c_int = -3;
+
+/// Resident set once the allocator has given its free memory back.
+fn trimmed_resident_bytes() -> u64 {
+    // SAFETY: malloc_trim takes a size and works only on the allocator's own free lists.
+    unsafe { malloc_trim(0) };
+    resident_bytes()
 }
 
 fn count(name: &str, default: usize) -> usize {
@@ -49,6 +69,9 @@ fn cycle(fmu: &Fmu, uri: &str, k: usize) {
 
 #[test]
 fn load_cycles_and_a_thousand_instances_leave_the_resident_memory_flat() {
+    // SAFETY: sets an allocator parameter; no allocation is in flight in this thread. Setting it
+    // also switches off glibc's dynamic threshold (see the module docs).
+    assert_eq!(unsafe { mallopt(M_MMAP_THRESHOLD, 128 * 1024) }, 1);
     let (_dir, uri) = resources_with_scene("instance cycles", COARSE_SCENE);
     let loads = count("PLUNGE_LOAD_CYCLES", 200);
     for k in 0..loads {
@@ -72,7 +95,7 @@ fn load_cycles_and_a_thousand_instances_leave_the_resident_memory_flat() {
         } else {
             continue;
         };
-        let r = resident_bytes();
+        let r = trimmed_resident_bytes();
         *window = (window.0.min(r), window.1.max(r));
     }
     let mb = |b: u64| b as f64 / 1e6;
