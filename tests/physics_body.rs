@@ -70,8 +70,54 @@ fn floor_and_body_forces_add_up_to_the_weight_of_the_water() {
     assert!((balance - water_weight).abs() < 0.01 * water_weight);
 }
 
+/// ρ g π r²/2 of the reference cylinder held with its centre at the surface.
+fn half_buoyancy() -> f64 {
+    0.5 * buoyancy_exact()
+}
+
+/// Mean F_y over the second half of 0.6 s on the cylinder held with its centre at the still surface.
+fn held_at_the_surface(overrides: &[&str]) -> f64 {
+    let mut all = vec![
+        "numerics.dx=0.01",
+        "body.center=[0.5, 0.3]",
+        "body.velocity=[0.0, 0.0]",
+        "body.motion=\"fixed\"",
+    ];
+    all.extend_from_slice(overrides);
+    let mut sim = Simulation::new(scene(SEED_500, &all)).unwrap();
+    let (mut sum, mut n) = (0.0, 0);
+    let mut t = 0.0;
+    while t < 0.6 - 1e-9 {
+        t += 0.01;
+        sim.advance_to(t).unwrap();
+        if t > 0.3 {
+            sum += sim.observables().body.unwrap().force_y;
+            n += 1;
+        }
+    }
+    sum / n as f64
+}
+
 #[test]
-fn floating_cylinder_released_at_its_draft_stays_within_two_millimetres() {
+fn a_cylinder_held_half_out_of_the_water_feels_the_buoyancy_of_half_its_disc() {
+    // The ring particles above the water line carry the atmosphere's pressure in the load
+    // (`numerics.dry_body_atmosphere`); the Neumann extrapolation continued the hydrostatic gradient
+    // into the air there and sucked the body up by 3.6 % (48.30 against 46.61 N/m at dx = 10 mm).
+    let exact = half_buoyancy();
+    let dry = held_at_the_surface(&[]);
+    let extrapolated = held_at_the_surface(&["numerics.dry_body_atmosphere=false"]);
+    eprintln!(
+        "F_y {dry:.3} N/m with the dry ring, {extrapolated:.3} with the extrapolation; exact {exact:.3}"
+    );
+    assert!((dry - exact).abs() < 0.005 * exact, "F_y = {dry}");
+    assert!(
+        extrapolated - exact > 0.02 * exact,
+        "the rule is what removes the suction"
+    );
+}
+
+#[test]
+fn floating_cylinder_released_at_its_draft_stays_within_one_millimetre() {
     // Density 500: the draft is the radius, so the centre sits on the still surface. The lattice's surface
     // is a whole number of rows: at dx = 7.5 mm fitted to the 1 m width (7.519 mm), 40 rows reach
     // 0.30075 m, not 0.3 m, so the release height is the lattice's level (the cylinder's lattice points are
@@ -103,7 +149,7 @@ fn floating_cylinder_released_at_its_draft_stays_within_two_millimetres() {
         "largest excursion from the equilibrium draft: {:.2} mm",
         worst * 1e3
     );
-    assert!(worst < 0.002, "excursion {worst} m");
+    assert!(worst < 0.001, "excursion {worst} m");
 }
 
 #[test]

@@ -9,6 +9,7 @@
  *   implicit    fixed-point iterations per step with rollback (fmi2GetFMUstate / fmi2SetFMUstate),
  *               Aitken relaxation per axis kept in (0, 1] and inside the bracket of accelerations known to
  *               be too low / too high, until |F/m + g - a| <= 1e-3 max(|a|, g) or the bracket closes
+ *               on a jump of the force (then the body follows the force of the last iterate)
  *
  * Usage: free_fall RESOURCES_FOLDER GUID [SCHEME] [DENSITY] [DX] [T_END] [STEP] [Y0] [VY0]
  *   defaults: implicit 500 0.01 0.65 0.001 0.855 0.0 (release from rest, 0.5 m above the water)
@@ -138,7 +139,10 @@ int main(int argc, char **argv) {
                     if (!(fabs(r[i]) <= RTOL * scale || high[i] - low[i] <= RTOL * scale)) closed = 0;
                 }
                 if (closed) {
+                    /* The force jumps inside the bracket: no acceleration satisfies Newton's law. The
+                     * body follows the force the fluid gave (exactly that impulse and that work). */
                     jumps++;
+                    for (i = 0; i < 2; i++) a[i] = F[i] / m + g[i];
                     break;
                 }
                 if (k == MAX_ITERATIONS - 1) {

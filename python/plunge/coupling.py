@@ -145,8 +145,9 @@ def _aitken(omega, r_prev, r, omega_start, omega_max):
 class ImplicitCoupling(CouplingScheme):
     """Fixed-point iterations on the step's acceleration with rollback and Aitken relaxation, until
     Newton's law holds to `rtol` (relative to max(|a|, g)) or the residual's sign change brackets a force
-    jump (`jumps`: the step times accepted so); `max_iterations` without either redoes the step with the
-    best iterate (`nonconverged`: (t, [(a_y, F_y, residual) per iteration]))."""
+    jump (`jumps`: the step times accepted so; the body then follows the force of the last iterate);
+    `max_iterations` without either redoes the step with the best iterate (`nonconverged`: (t, [(a_y, F_y,
+    residual) per iteration]))."""
 
     name = "implicit"
 
@@ -184,7 +185,13 @@ class ImplicitCoupling(CouplingScheme):
                 low = np.where(r > 0, np.maximum(low, a), low)
                 high = np.where(r <= 0, np.minimum(high, a), high)
                 if np.all((np.abs(r) <= scale) | (high - low <= scale)):
+                    # No acceleration satisfies Newton's law: the force jumps inside the bracket (the
+                    # water separating from the body or particles entering its support). The body takes
+                    # the acceleration of the force the fluid gave, so it receives exactly that impulse
+                    # and that work; the fluid moved the body with `a`, which differs by less than the
+                    # bracket, and the next step starts it from the body's own state.
                     self.jumps.append(t)
+                    a = (F + u) / m + g
                     break
                 if k == self.max_iterations - 1:
                     self.nonconverged.append((t, history))

@@ -199,6 +199,14 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          pressure is solved again; off, the water never leaves the body",
     ),
     key(
+        "numerics.dry_body_atmosphere",
+        "",
+        "ring particles of the body in air (no fluid particle within 1.5 dx of the surface point nearest \
+         them) carry the atmosphere's pressure in the body's load instead of the Neumann extrapolation, \
+         which continues the hydrostatic gradient into the air above the water line; the fluid's system \
+         is unchanged",
+    ),
+    key(
         "numerics.threads",
         "",
         "worker threads (0: `RAYON_NUM_THREADS` or the CPU count)",

@@ -208,10 +208,18 @@ pub struct Numerics {
     /// and the pressure is solved again (`step::pressure::solve_pressure`). Without it the sheets that
     /// run round a cylinder's flanks stay on it and pull it down by suction that grows as dx and Δt
     /// shrink (docs/validation.md, "Separation"). Body particles whose fluid neighbours have all
-    /// separated are dry: they take p = 0, not the Neumann extrapolation. Default false until the
-    /// coupling examples and the reports are redone with it (docs/validation.md, "Why it is not the
-    /// default yet").
+    /// separated are dry: they take p = 0, not the Neumann extrapolation. Default true since
+    /// 2026-12-18 (with `dry_body_atmosphere`: docs/validation.md, "The dry part of the body"); false is
+    /// the seed's scheme, where the water never leaves the body.
     pub body_separation: bool,
+    /// Ring particles of the body in air (no fluid particle within 1.5 dx of the surface point nearest
+    /// them) carry the atmosphere's pressure in the body's load, not the Neumann extrapolation
+    /// p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f), which above the water line continues the hydrostatic
+    /// gradient into the air: −ρ₀ g d, about −170 Pa two rows above the surface at dx = 10 mm, a
+    /// suction on the dry part of a floating or entering body that grows with the body's own upward
+    /// acceleration (a negative added mass). The fluid's system is unchanged. Default true since
+    /// 2026-12-18 (docs/validation.md, "The dry part of the body"); false is the load before.
+    pub dry_body_atmosphere: bool,
     /// Worker threads; 0 takes RAYON_NUM_THREADS or the CPU count (default 0).
     pub threads: usize,
 }
@@ -244,7 +252,8 @@ impl Default for Numerics {
             laplacian_correction: true,
             surface_pressure_offset: true,
             free_surface_threshold: 1.5,
-            body_separation: false,
+            body_separation: true,
+            dry_body_atmosphere: true,
             threads: 0,
         }
     }

@@ -40,11 +40,17 @@ pub struct BodySurface {
 }
 
 impl BodySurface {
-    pub fn new(layers: &[u8], body_start: usize, radius: f64) -> Self {
+    /// The ring of `layers` (layer 0 from `body_start` on); the ring particles marked in `dry` (one
+    /// flag per body particle, or none) are in air and left out of the load: their arcs carry p = 0.
+    pub fn new(layers: &[u8], body_start: usize, radius: f64, dry: &[bool]) -> Self {
         let ring: Vec<usize> = (body_start..layers.len())
             .filter(|&w| layers[w] == 0)
             .collect();
         let arc = 2.0 * PI * radius / ring.len().max(1) as f64;
+        let ring = ring
+            .into_iter()
+            .filter(|&w| dry.get(w - body_start) != Some(&true))
+            .collect();
         Self { ring, arc, radius }
     }
 

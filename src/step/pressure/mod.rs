@@ -106,9 +106,16 @@ pub fn solve_pressure(
     } else {
         0
     };
+    let dry = match inputs.previous.body {
+        Some(body) if ctx.numerics.dry_body_atmosphere => {
+            dry_body_particles(inputs, body, DRY_DISTANCE * ctx.dx)
+        }
+        _ => Vec::new(),
+    };
     let mut given = GivenPressure {
         dirichlet: inputs.surface.free_surface.clone(),
         pressure: inputs.surface.pressure.clone(),
+        dry,
     };
     let mut outcome = solve_with_given(ctx, inputs, &given, inputs.previous.pressure, timings)?;
     let mut iterations = outcome.iterations;
@@ -131,10 +138,49 @@ pub fn solve_pressure(
 /// Most solves of one step with `numerics.body_separation` (the first and its re-solves).
 pub const MAX_SEPARATION_SOLVES: usize = 4;
 
-/// The fluid particles whose pressure is given, not solved for, and that pressure.
+/// The fluid particles whose pressure is given, not solved for, and that pressure; the body
+/// particles that are in air.
 struct GivenPressure {
     dirichlet: Vec<bool>,
     pressure: Vec<f64>,
+    /// Per body particle (empty: none dry).
+    dry: Vec<bool>,
+}
+
+/// A body particle is in air when no fluid particle lies within this many dx of the point of the
+/// body's surface nearest to it. Next to a wetted wall the nearest fluid particle is dx/2 to about
+/// 0.7 dx from any surface point (a lattice row dx/2 off the wall).
+pub const DRY_DISTANCE: f64 = 1.5;
+
+/// Body particles in air: the surface point x_c + R n̂ nearest each (n̂ from the centre) has no fluid
+/// particle within `distance`. Their arcs of the surface carry the atmosphere's pressure in the body's
+/// load ([`BodySurface::force`]), not the Neumann extrapolation p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f),
+/// which above the water line continues the hydrostatic gradient into the air: −ρ₀ g d, about
+/// −170 Pa two rows above the surface at dx = 10 mm, a suction on the dry part of a floating or
+/// entering body that also grows with the body's own upward acceleration (a negative added mass).
+/// The fluid's own system keeps the extrapolation: next to the water line it is what makes the
+/// pressure gradient of the fluid particles beside the wall consistent (with p = 0 on those rows a
+/// body fixed at the water line stirred still water, kinetic energy 40× up).
+fn dry_body_particles(inputs: &PressureInputs, body: &RigidBody, distance: f64) -> Vec<bool> {
+    let nf = inputs.divergence.len();
+    let body_start = inputs.previous.body_start;
+    let lists = &inputs.neighbours.boundary;
+    (body_start..inputs.positions.len())
+        .into_par_iter()
+        .map(|w| {
+            let offset = inputs.positions[w] - body.center;
+            let r = offset.norm();
+            if r == 0.0 {
+                return false;
+            }
+            // s − x_w, the way out to the surface; x_f = x_w − r_wf.
+            let to_surface = offset * ((body.radius - r) / r);
+            !lists
+                .of(w - nf)
+                .iter()
+                .any(|nb| (to_surface + nb.r_ij).norm() <= distance)
+        })
+        .collect()
 }
 
 /// Fluid particles where the water leaves the body in this solve: not given, a body particle in
@@ -186,9 +232,10 @@ fn separating_particles(
 fn poisson_inputs<'a>(
     ctx: &StepContext,
     inputs: &'a PressureInputs,
-    dirichlet: &'a [bool],
-    dirichlet_pressure: &'a [f64],
+    given: &'a GivenPressure,
 ) -> PoissonInputs<'a> {
+    let dirichlet = &given.dirichlet;
+    let dirichlet_pressure = &given.pressure;
     let numerics = ctx.numerics;
     PoissonInputs {
         fluid_count: inputs.divergence.len(),
@@ -227,7 +274,7 @@ fn solve_with_given(
     let n = inputs.positions.len();
     let numerics = ctx.numerics;
     let (system, _, dirichlet_pressure) = timings.time(Pass::PressureAssembly, || {
-        let poisson = poisson_inputs(ctx, inputs, &given.dirichlet, &given.pressure);
+        let poisson = poisson_inputs(ctx, inputs, given);
         assemble_anchored(&poisson, inputs.previous.pressure)
     });
     let previous = inputs.previous;
@@ -272,7 +319,12 @@ fn solve_with_given(
                 system: &system,
                 solver: &solver,
                 frame,
-                surface: BodySurface::new(previous.layers, previous.body_start, frame.body.radius),
+                surface: BodySurface::new(
+                    previous.layers,
+                    previous.body_start,
+                    frame.body.radius,
+                    &given.dry,
+                ),
                 pairwise,
                 dirichlet_pressure: &dirichlet_pressure,
             };
