@@ -37,5 +37,5 @@ for rho in 250 500 750; do
     run "seed_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01
     run "seed_rho${rho}_dx5" scenes/seed_rho$rho.toml --set numerics.dx=0.005
     run "settle_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01 --set run.t_end=3.0 --set run.output_interval=0.01 "--set" "run.picture_times=[]"
-    run "settle_seed_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01 --set run.t_end=3.0 --set run.output_interval=0.01 "--set" "run.picture_times=[]" --set numerics.density_invariance=0 --set 'free_surface.repulsion_pairs="surface"' 
+    run "settle_seed_rho${rho}_dx10" scenes/seed_rho$rho.toml --set numerics.dx=0.01 --set run.t_end=3.0 --set run.output_interval=0.01 "--set" "run.picture_times=[]" --set numerics.density_invariance=0 --set 'free_surface.repulsion_pairs="surface"' --set numerics.body_separation=false --set numerics.dry_body_atmosphere=false
 done

@@ -209,7 +209,7 @@ pub struct Numerics {
     /// run round a cylinder's flanks stay on it and pull it down by suction that grows as dx and Δt
     /// shrink (docs/validation.md, "Separation"). Body particles whose fluid neighbours have all
     /// separated are dry: they take p = 0, not the Neumann extrapolation. Default true since
-    /// 2026-12-18 (with `dry_body_atmosphere`: docs/validation.md, "The dry part of the body"); false is
+    /// 2026-12-17 (with `dry_body_atmosphere`: docs/validation.md, "The dry part of the body"); false is
     /// the seed's scheme, where the water never leaves the body.
     pub body_separation: bool,
     /// Ring particles of the body in air (no fluid particle within 1.5 dx of the surface point nearest
@@ -218,7 +218,7 @@ pub struct Numerics {
     /// gradient into the air: −ρ₀ g d, about −170 Pa two rows above the surface at dx = 10 mm, a
     /// suction on the dry part of a floating or entering body that grows with the body's own upward
     /// acceleration (a negative added mass). The fluid's system is unchanged. Default true since
-    /// 2026-12-18 (docs/validation.md, "The dry part of the body"); false is the load before.
+    /// 2026-12-17 (docs/validation.md, "The dry part of the body"); false is the load before.
     pub dry_body_atmosphere: bool,
     /// Worker threads; 0 takes RAYON_NUM_THREADS or the CPU count (default 0).
     pub threads: usize,
