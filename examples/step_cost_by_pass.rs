@@ -1,6 +1,10 @@
 //! The cost of one step split by pass (src/step/), for the table in docs/benchmarks.md.
 //!
-//! `cargo run --release --example step_cost_by_pass -- [--dx 0.005] [--steps 40] [--threads 2]`
+//! `cargo run --release --example step_cost_by_pass -- [--dx 0.005] [--steps 40] [--threads 2]
+//! [--only TEXT] [--set KEY=VALUE ...]`
+//!
+//! `--only` keeps the cases whose name contains TEXT; `--set` (repeatable) adds a scene setting to every
+//! case, to compare a default against its option.
 //!
 //! For each case: advance to its start time with the solver's own stable steps (not measured), clear
 //! the pass timings, take `--steps` more steps and print the mean wall time per step of every pass, "—"
@@ -66,12 +70,19 @@ fn main() {
     let dx = value("--dx", "0.005");
     let steps: usize = value("--steps", "40").parse().expect("--steps N");
     let threads = value("--threads", "2");
+    let only = value("--only", "");
+    let sets: Vec<String> = args
+        .windows(2)
+        .filter(|w| w[0] == "--set")
+        .map(|w| w[1].clone())
+        .collect();
     let mut rows = Vec::new();
-    for case in CASES {
+    for case in CASES.iter().filter(|c| c.name.contains(only.as_str())) {
         let text = std::fs::read_to_string(case.scene).expect("run from the repository root");
         let mut overrides: Vec<String> = case.overrides.iter().map(|s| s.to_string()).collect();
         overrides.push(format!("numerics.dx={dx}"));
         overrides.push(format!("numerics.threads={threads}"));
+        overrides.extend(sets.iter().cloned());
         let scene = Scene::from_toml_with_overrides(&text, &overrides).expect("scene");
         let mut sim = Simulation::new(scene).expect("simulation");
         while sim.time() < case.start {
