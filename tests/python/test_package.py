@@ -141,15 +141,26 @@ def _cases(module):
 
 
 def test_the_package_coupling_reproduces_the_example_code_it_replaced_bit_for_bit(fmu_path, tmp_path):
+    """Bit for bit up to the first step the implicit scheme accepts on a jump of the force: there the body
+    now follows the force the fluid gave (python/plunge/coupling.py, 2026-12-17), where the example kept the
+    bracket's acceleration."""
     before = _module_before_the_move(tmp_path)
     for (old_case, external), (new_case, _) in zip(_cases(before), _cases(plunge)):
         old = before.run_free_fall(old_case, fmu_path, external=external)
         new = plunge.run_free_fall(new_case, fmu_path, external=external)
         assert old.completed and new.completed and old.stop_reason == new.stop_reason
-        assert old.fmu_steps == new.fmu_steps and old.jumps == new.jumps
         assert list(old.columns) == list(new.columns)
+        rows = len(old["t"])
+        if old.jumps:
+            # Row k is the state at the end of step k - 1 (row 0 the start); the jump's step ends at t + h.
+            assert new.jumps and new.jumps[0] == old.jumps[0]
+            rows = int(np.searchsorted(np.round(old["t"], 9), round(old.jumps[0] + old_case.h, 9)))
+        else:
+            assert old.fmu_steps == new.fmu_steps and not new.jumps
+        assert rows > 5, "enough of the run compared"
         for name in old.columns:
-            assert old[name].tobytes() == new[name].tobytes(), f"{old_case.scheme} {old_case.density}: column {name}"
+            assert old[name][:rows].tobytes() == new[name][:rows].tobytes(), \
+                f"{old_case.scheme} {old_case.density}: column {name}"
 
 
 def test_a_scheme_steps_fluid_and_body_and_a_saved_state_rolls_the_fluid_back(fmu_path):
