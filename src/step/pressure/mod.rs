@@ -149,7 +149,9 @@ struct GivenPressure {
 
 /// A body particle is in air when no fluid particle lies within this many dx of the point of the
 /// body's surface nearest to it. Next to a wetted wall the nearest fluid particle is dx/2 to about
-/// 0.7 dx from any surface point (a lattice row dx/2 off the wall).
+/// 1 dx from a surface point (where the circle passes through a lattice site, the site is left out
+/// and the next one is a whole dx away): at 1.0 dx the ring particle at the water line of a body
+/// held at the surface went dry and wet from step to step.
 pub const DRY_DISTANCE: f64 = 1.5;
 
 /// Body particles in air: the surface point x_c + R n̂ nearest each (n̂ from the centre) has no fluid
@@ -160,7 +162,7 @@ pub const DRY_DISTANCE: f64 = 1.5;
 /// entering body that also grows with the body's own upward acceleration (a negative added mass).
 /// The fluid's own system keeps the extrapolation: next to the water line it is what makes the
 /// pressure gradient of the fluid particles beside the wall consistent (with p = 0 on those rows a
-/// body fixed at the water line stirred still water, kinetic energy 40× up).
+/// body held at the water line stirred still water: kinetic energy 1.7e-2 against 4.1e-4 J/m).
 fn dry_body_particles(inputs: &PressureInputs, body: &RigidBody, distance: f64) -> Vec<bool> {
     let nf = inputs.divergence.len();
     let body_start = inputs.previous.body_start;
