@@ -228,15 +228,17 @@ def table(records, first_columns, key):
 
 NOTES = {
     "spacing": "t_end covers the slam and the first deceleration only (the cost grows as 1/dx³: at 2.5 mm one "
-               "communication step takes seconds); a staggered run that is still bounded here diverges later "
-               "at this ratio (density table, t_end = 0.3 s).",
+               "communication step takes seconds); the staggered schemes' energy drift here is mostly that of "
+               "the first wet step, met with the dry step's force.",
     "wall": "The gap between cylinder and wall is 0.2 r = 11 mm, about one particle at dx = 0.01 m and two at "
             "0.005 m; the master stops cleanly before the cylinder comes within dx/2 of the wall.",
     "floor": "The master stops cleanly before a step that would bring the bottom within dx/2 of the floor (the "
              "FMU refuses a cylinder through it, and the solver refuses a trajectory that reaches it within a "
              "step, with fmi2Error and a message: tests/python/test_coupling_bad_input.py).",
-    "step": "The explicit scheme fails at ratio 0.5 whatever the step, as the theory says; the ratio-2 rows show "
-            "it with a body that it can carry.",
+    "step": "At ratio 0.5 the explicit scheme diverged at every step while the water could hold on to the body; "
+            "now that the water may leave it (`numerics.body_separation`, the default) no suction pulls it back and "
+            "the runs stay bounded, with an energy drift that grows with h (above 1 from h = 3 ms). The ratio-2 rows show the "
+            "scheme with a body that it can carry.",
 }
 
 
@@ -296,7 +298,12 @@ def report(records, meta):
                         f"(theory: unstable when the added mass, up to ρπr² = 9.5 kg/m, exceeds the body's mass)."
                         if above else "."))
         else:
-            L.append("- Explicit coupling ran to the end at every density ratio of the sweep.")
+            wild = [f"{r['case']['density'] / 1000:g} ({r['energy_drift']:.3g})" for r in exp if r["energy_drift"] > 1]
+            L.append("- Explicit coupling ran to the end at every density ratio of the sweep"
+                     + (f", but with an energy drift above 1 (energy the coupling made or destroyed, more than the "
+                        f"body ever had) at {', '.join(wild)}: where the water may leave the body "
+                        f"(`numerics.body_separation`) the first wet step's slamming force throws a light body back "
+                        f"out of the water instead of setting off a diverging oscillation." if wild else "."))
     for scheme in ("added-mass", "implicit"):
         rs = [r for r in by.get("density", []) if r["case"]["scheme"] == scheme]
         bad = [f"{r['case']['density'] / 1000:g} (dx {r['case']['dx']:g})" for r in rs if not stable(r)]
