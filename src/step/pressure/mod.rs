@@ -150,12 +150,12 @@ struct GivenPressure {
 /// A body particle is in air when no fluid particle lies within this many dx of the point of the
 /// body's surface nearest to it. Next to a wetted wall the nearest fluid particle is dx/2 to about
 /// 1 dx from a surface point (where the circle passes through a lattice site, the site is left out
-/// and the next one is a whole dx away): at 1.0 dx the ring particle at the water line of a body
-/// held at the surface went dry and wet from step to step.
+/// and the next one is a whole dx away): at 1.0 dx the wetted ring particle at the water line of a
+/// body held at the surface (its nearest fluid particle 10 mm off at dx = 10 mm) was taken as dry.
 pub const DRY_DISTANCE: f64 = 1.5;
 
-/// Body particles in air: the surface point x_c + R n̂ nearest each (n̂ from the centre) has no fluid
-/// particle within `distance`. Their arcs of the surface carry the atmosphere's pressure in the body's
+/// Ring particles in air (one flag per body particle, false off the ring): the surface point
+/// x_c + R n̂ nearest each (n̂ from the centre) has no fluid particle within `distance`. Their arcs of the surface carry the atmosphere's pressure in the body's
 /// load ([`BodySurface::force`]), not the Neumann extrapolation p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f),
 /// which above the water line continues the hydrostatic gradient into the air: −ρ₀ g d, about
 /// −170 Pa two rows above the surface at dx = 10 mm, a suction on the dry part of a floating or
@@ -170,6 +170,10 @@ fn dry_body_particles(inputs: &PressureInputs, body: &RigidBody, distance: f64) 
     (body_start..inputs.positions.len())
         .into_par_iter()
         .map(|w| {
+            // Only the ring carries the load (`BodySurface`).
+            if inputs.previous.layers[w] != 0 {
+                return false;
+            }
             let offset = inputs.positions[w] - body.center;
             let r = offset.norm();
             if r == 0.0 {
