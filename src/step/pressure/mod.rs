@@ -155,8 +155,9 @@ struct GivenPressure {
 pub const DRY_DISTANCE: f64 = 1.5;
 
 /// Ring particles in air (one flag per body particle, false off the ring): the surface point
-/// x_c + R n̂ nearest each (n̂ from the centre) has no fluid particle within `distance`. Their arcs of the surface carry the atmosphere's pressure in the body's
-/// load ([`BodySurface::force`]), not the Neumann extrapolation p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f),
+/// x_c + R n̂ nearest each (n̂ from the centre) has no fluid particle within `distance`. Their arcs
+/// of the surface carry the atmosphere's pressure in the body's load ([`BodySurface::force`]), not
+/// the Neumann extrapolation p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f),
 /// which above the water line continues the hydrostatic gradient into the air: −ρ₀ g d, about
 /// −170 Pa two rows above the surface at dx = 10 mm, a suction on the dry part of a floating or
 /// entering body that also grows with the body's own upward acceleration (a negative added mass).
