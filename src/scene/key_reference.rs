@@ -140,7 +140,9 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "numerics.added_mass_refresh",
         "",
         "a free body re-solves the pressure responses to its acceleration (added mass) every this many \
-         steps, reusing them in between; 1 = every step",
+         steps, reusing them in between; 1 = every step (responses a few steps old during an entry make \
+         the result depend on the step count: with 4, the default up to 2026-12-18, Greenhow & Lin at dx 5 mm \
+         did not converge in Δt)",
     ),
     key(
         "numerics.response_tolerance",

@@ -172,7 +172,9 @@ pub struct Numerics {
     /// sum completed by the integral over the body's disc; default) or `rest` (ρ₀, the source off there).
     pub density_near_body: DensityNearBody,
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
-    /// many steps and reuses them in between; 1 solves them every step (default 4).
+    /// many steps and reuses them in between; 1 solves them every step (default 1: with 4, the default up
+    /// to 2026-12-18, the Greenhow & Lin entry at dx = 5 mm moved +0.7 then +1.2 mm as the Courant
+    /// number halved from 0.2 to 0.05, where every step's responses give +1.6 then +0.75 mm).
     pub added_mass_refresh: usize,
     /// Relative residual at which a free body's two added-mass response solves stop (default 1e-3). They
     /// enter the pressure only multiplied by the change of the body's acceleration within a step, and
@@ -243,7 +245,7 @@ impl Default for Numerics {
             ppe_max_iterations: 2000,
             density_invariance: 0.02,
             density_near_body: DensityNearBody::DiscIntegral,
-            added_mass_refresh: 4,
+            added_mass_refresh: 1,
             response_tolerance: 1e-3,
             artificial_viscosity: 0.005,
             shifting: true,

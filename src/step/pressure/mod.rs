@@ -101,10 +101,10 @@ pub fn solve_pressure(
     inputs: &PressureInputs,
     timings: &mut PassTimings,
 ) -> Result<PressureOutcome, SimulationError> {
-    let passes = if inputs.previous.body.is_some() && ctx.numerics.body_separation {
-        MAX_SEPARATION_SOLVES - 1
+    let solves = if inputs.previous.body.is_some() && ctx.numerics.body_separation {
+        MAX_SEPARATION_SOLVES
     } else {
-        0
+        1
     };
     let dry = match inputs.previous.body {
         Some(body) if ctx.numerics.dry_body_atmosphere => {
@@ -117,23 +117,31 @@ pub fn solve_pressure(
         pressure: inputs.surface.pressure.clone(),
         dry,
     };
-    let mut outcome = solve_with_given(ctx, inputs, &given, inputs.previous.pressure, timings)?;
-    let mut iterations = outcome.iterations;
-    for _ in 0..passes {
-        let separating = separating_particles(inputs, &given.dirichlet, &outcome.pressure);
+    let mut warm = inputs.previous.pressure.to_vec();
+    let mut iterations = 0;
+    let mut solve = 1;
+    loop {
+        let separate = |pressure: &[f64]| separating_particles(inputs, &given.dirichlet, pressure);
+        let may_separate: Option<&SeparationTest> =
+            (solve < solves).then_some(&separate);
+        let (mut outcome, separating) =
+            solve_with_given(ctx, inputs, &given, &warm, may_separate, timings)?;
+        iterations += outcome.iterations;
         if separating.is_empty() {
-            break;
+            outcome.iterations = iterations;
+            return Ok(outcome);
         }
         for i in separating {
             given.dirichlet[i] = true;
             given.pressure[i] = 0.0;
         }
-        outcome = solve_with_given(ctx, inputs, &given, &outcome.pressure, timings)?;
-        iterations += outcome.iterations;
+        warm = outcome.pressure;
+        solve += 1;
     }
-    outcome.iterations = iterations;
-    Ok(outcome)
 }
+
+/// The fluid particles that separate given a solved pressure (one value per particle).
+type SeparationTest<'a> = dyn Fn(&[f64]) -> Vec<usize> + 'a;
 
 /// Most solves of one step with `numerics.body_separation` (the first and its re-solves).
 pub const MAX_SEPARATION_SOLVES: usize = 4;
@@ -269,14 +277,21 @@ fn poisson_inputs<'a>(
 }
 
 /// One assembly, solve and body load with the given pressures of `given`, warm-started from `warm`
-/// (one value per particle).
+/// (one value per particle), and the particles that separate in it when `may_separate` looks for them
+/// (empty: this solve is the step's last).
+///
+/// A solve that may be followed by another (separation) closes a free body's Newton's law with the
+/// stored pressure responses: it only decides which particles separate. The step's last solve
+/// re-solves the responses when they are due (`numerics.added_mass_refresh`), so a step pays for one
+/// pair of response solves however many times separation re-solves its pressure.
 fn solve_with_given(
     ctx: &StepContext,
     inputs: &PressureInputs,
     given: &GivenPressure,
     warm: &[f64],
+    may_separate: Option<&SeparationTest>,
     timings: &mut PassTimings,
-) -> Result<PressureOutcome, SimulationError> {
+) -> Result<(PressureOutcome, Vec<usize>), SimulationError> {
     let nf = inputs.divergence.len();
     let n = inputs.positions.len();
     let numerics = ctx.numerics;
@@ -313,43 +328,90 @@ fn solve_with_given(
         let iterations = solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)?;
         Ok::<_, SimulationError>((solver, solution, iterations))
     })?;
-    let body = match &frame {
-        Some(frame) => Some(timings.time(Pass::BodyLoad, || {
-            let pairwise = (inputs.measure_pairwise || numerics.body_force == BodyForce::Pairwise)
-                .then(|| {
-                    let fluid = &inputs.neighbours.fluid;
-                    PairwiseBodyForce::new(fluid, nf, previous.body_start, ctx.volume)
-                });
-            let coupling = BodyCoupling {
-                ctx,
-                inputs,
-                system: &system,
-                solver: &solver,
-                frame,
-                surface: BodySurface::new(
-                    previous.layers,
-                    previous.body_start,
-                    frame.body.radius,
-                    &given.dry,
-                ),
-                pairwise,
-                dirichlet_pressure: &dirichlet_pressure,
-            };
-            body_outcome(&coupling, &mut solution, &mut iterations)
-        })?),
-        None => None,
-    };
     // Pressures back onto the particles.
-    let mut pressure = vec![0.0; n];
-    pressure[..nf].copy_from_slice(&dirichlet_pressure);
-    for (u, &p) in system.particle_of.iter().enumerate() {
-        pressure[p as usize] = solution[u];
+    let pressure_of = |solution: &[f64]| {
+        let mut pressure = vec![0.0; n];
+        pressure[..nf].copy_from_slice(&dirichlet_pressure);
+        for (u, &p) in system.particle_of.iter().enumerate() {
+            pressure[p as usize] = solution[u];
+        }
+        pressure
+    };
+    let Some(frame) = &frame else {
+        let pressure = pressure_of(&solution);
+        let separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
+        let outcome = PressureOutcome {
+            pressure,
+            iterations,
+            body: None,
+        };
+        return Ok((outcome, separating));
+    };
+    let coupling = timings.time(Pass::BodyLoad, || {
+        let pairwise = (inputs.measure_pairwise || numerics.body_force == BodyForce::Pairwise)
+            .then(|| {
+                let fluid = &inputs.neighbours.fluid;
+                PairwiseBodyForce::new(fluid, nf, previous.body_start, ctx.volume)
+            });
+        BodyCoupling {
+            ctx,
+            inputs,
+            system: &system,
+            solver: &solver,
+            frame,
+            surface: BodySurface::new(
+                previous.layers,
+                previous.body_start,
+                frame.body.radius,
+                &given.dry,
+            ),
+            pairwise,
+            dirichlet_pressure: &dirichlet_pressure,
+        }
+    });
+    let due = responses_due(ctx, inputs, frame.body);
+    // Without stored responses (a free body's first step in the water) even a provisional solve
+    // solves them: closing Newton's law without the added mass would be the explicit coupling.
+    let stored = !previous.responses[0].is_empty();
+    let provisional = may_separate.is_some() && stored;
+    let base = provisional.then(|| solution.clone());
+    let mut body = timings.time(Pass::BodyLoad, || {
+        body_outcome(
+            &coupling,
+            &mut solution,
+            &mut iterations,
+            due && !provisional,
+        )
+    })?;
+    let mut pressure = pressure_of(&solution);
+    let separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
+    if let Some(base) = base.filter(|_| separating.is_empty() && due) {
+        // The step's last solve: close Newton's law again with fresh responses.
+        solution = base;
+        body = timings.time(Pass::BodyLoad, || {
+            body_outcome(&coupling, &mut solution, &mut iterations, true)
+        })?;
+        pressure = pressure_of(&solution);
     }
-    Ok(PressureOutcome {
+    let outcome = PressureOutcome {
         pressure,
         iterations,
-        body,
-    })
+        body: Some(body),
+    };
+    Ok((outcome, separating))
+}
+
+/// Whether this step re-solves the body's pressure responses to its acceleration: a free body every
+/// `numerics.added_mass_refresh` steps, a prescribed body whenever it estimates its added mass.
+fn responses_due(ctx: &StepContext, inputs: &PressureInputs, body: &RigidBody) -> bool {
+    match body.motion {
+        BodyMotion::Free => {
+            let refresh_every = ctx.numerics.added_mass_refresh.max(1) as u64;
+            inputs.previous.steps % refresh_every == 0
+        }
+        BodyMotion::Prescribed => inputs.estimate_added_mass,
+        BodyMotion::Fixed => false,
+    }
 }
 
 /// The body's load from the solved field and, for a free body (or a prescribed body's estimate), the
@@ -365,6 +427,7 @@ fn body_outcome(
     coupling: &BodyCoupling,
     solution: &mut [f64],
     iterations: &mut u64,
+    refresh: bool,
 ) -> Result<BodyOutcome, SimulationError> {
     let (ctx, inputs, frame) = (coupling.ctx, coupling.inputs, coupling.frame);
     let b = frame.body;
@@ -387,8 +450,6 @@ fn body_outcome(
     let mut added_mass = None;
     let mut new_responses = None;
     if free || estimate {
-        let refresh_every = ctx.numerics.added_mass_refresh.max(1) as u64;
-        let refresh = !free || inputs.previous.steps % refresh_every == 0;
         let (responses, response_forces) = coupling.responses(refresh, free, iterations)?;
         let base_force = coupling.force(solution, true, &|w| frame.g_minus_a(w, known_linear));
         let added = added_mass_from_responses(response_forces);
