@@ -2,7 +2,10 @@
 //! dx = 2.5 mm through its first 8 ms. Before the finest level's rows were balanced
 //! (`solver::multigrid::row_balance`), the V-cycle diverged at t = 7.77 ms (residual 8.7e2 after 2000
 //! iterations) where ILU(0) converged in 54; the run must reach 8 ms with the default solver settings
-//! in a handful of iterations per step.
+//! in a handful of iterations per step. The count is of every solve of a step: the pressure, its
+//! separation re-solves, and the free body's two responses to its acceleration, re-solved every step
+//! since 2026-12-18 (18.5 per step then, under 15 with the responses every fourth step; ILU(0) needs
+//! about 67 for the pressure alone at this spacing).
 
 use plunge::{Scene, Simulation};
 
@@ -23,5 +26,5 @@ fn the_entry_at_dx_2_5_mm_runs_through_its_first_8_ms_with_the_multigrid() {
         "{} steps, {per_step:.1} PPE iterations per step",
         report.substeps
     );
-    assert!(per_step < 15.0, "{per_step:.1} iterations per step");
+    assert!(per_step < 25.0, "{per_step:.1} iterations per step");
 }

@@ -122,8 +122,7 @@ pub fn solve_pressure(
     let mut solve = 1;
     loop {
         let separate = |pressure: &[f64]| separating_particles(inputs, &given.dirichlet, pressure);
-        let may_separate: Option<&SeparationTest> =
-            (solve < solves).then_some(&separate);
+        let may_separate: Option<&SeparationTest> = (solve < solves).then_some(&separate);
         let (mut outcome, separating) =
             solve_with_given(ctx, inputs, &given, &warm, may_separate, timings)?;
         iterations += outcome.iterations;
