@@ -174,7 +174,7 @@ pub struct Numerics {
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
     /// many steps and reuses them in between; 1 solves them every step (default 1: with 4, the default up
     /// to 2026-12-18, the Greenhow & Lin entry at dx = 5 mm moved +0.7 then +1.2 mm as the Courant
-    /// number halved from 0.2 to 0.05, where every step's responses give +1.6 then +0.75 mm).
+    /// number halved from 0.2 to 0.05, where every step's responses give +1.4 then +0.9 mm).
     pub added_mass_refresh: usize,
     /// Relative residual at which a free body's two added-mass response solves stop (default 1e-3). They
     /// enter the pressure only multiplied by the change of the body's acceleration within a step, and
