@@ -202,8 +202,16 @@ pub fn resources(name: &str) -> (PathBuf, String) {
 /// A folder holding resources/default_scene.toml with the text `scene`, unique to `name`; returns
 /// its `file:` URI.
 pub fn resources_with_scene(name: &str, scene: &str) -> (PathBuf, String) {
+    // One directory per call: tests of one file run in parallel threads of one process, and two of them
+    // writing the same default_scene.toml let one read it while the other has just truncated it (an
+    // empty scene is the default scene, with its body elsewhere).
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = std::env::temp_dir()
-        .join(format!("plunge fmu test {name} {}", std::process::id()))
+        .join(format!(
+            "plunge fmu test {name} {} {call}",
+            std::process::id()
+        ))
         .join("resources");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("default_scene.toml"), scene).unwrap();
