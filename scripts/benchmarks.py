@@ -308,7 +308,7 @@ def pass_cost_section(fresh):
             f"the pass and it is not run (no body: no body load and no body pass; ν = 0 with no numerical viscosity "
             f"and no repulsion: the prediction is g Δt alone; no shifting). The reference drop is measured from "
             f"t = 0.40 s, with the cylinder in the water; its body load includes the two added-mass response "
-            f"solves of every fourth step.", "", *body[1:], ""]
+            f"solves of every step (`numerics.added_mass_refresh = 1`).", "", *body[1:], ""]
 
 
 def made_by(rec, digest):
