@@ -165,9 +165,12 @@ pub fn step_through_outputs(
         written = next;
         outputs.render_pictures_up_to(sim, t);
         progress.set_position(((t / t_end.max(1e-12)) * 1000.0) as u64);
+        // The step's length beside the count: a run whose Δt collapses (a particle thrown out of a
+        // splash, docs/robustness.md) shows it here instead of only slowing down.
         progress.set_message(format!(
-            "t = {t:.3}/{t_end:.3} s, {} steps",
-            sim.state().steps
+            "t = {t:.3}/{t_end:.3} s, {} steps, Δt = {:.2e} s",
+            sim.state().steps,
+            sim.state().last_dt
         ));
     }
     None
