@@ -194,13 +194,13 @@ pub fn library_path() -> PathBuf {
     exe.parent().unwrap().parent().unwrap().join("libplunge.so")
 }
 
-/// A folder holding resources/default_scene.toml, unique to `name`; returns its `file:` URI.
+/// A folder holding resources/default_scene.toml, new for each call; returns its `file:` URI.
 pub fn resources(name: &str) -> (PathBuf, String) {
     resources_with_scene(name, &plunge_default_scene())
 }
 
-/// A folder holding resources/default_scene.toml with the text `scene`, unique to `name`; returns
-/// its `file:` URI.
+/// A folder holding resources/default_scene.toml with the text `scene`, new for each call (`name`
+/// labels it); returns its `file:` URI.
 pub fn resources_with_scene(name: &str, scene: &str) -> (PathBuf, String) {
     // One directory per call: tests of one file run in parallel threads of one process, and two of them
     // writing the same default_scene.toml let one read it while the other has just truncated it (an
