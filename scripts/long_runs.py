@@ -69,10 +69,14 @@ def floating_cylinder(folder, log):
         x = [r["body_x"] for r in window]
         level = [(r["runup_left"] + r["runup_right"]) / 2 for r in window]
         draft = [lv - (yy - R) for lv, yy in zip(level, y)]
+        # The water's waves: twice the mean kinetic energy over the window is their energy (equipartition
+        # of a standing wave's kinetic and potential parts).
+        waves = 2 * statistics.mean(r["kinetic_energy"] for r in window)
         print(f"  t = {window[0]['t']:.1f} to {window[-1]['t']:.1f} s: centre y mean {statistics.mean(y):.4f} m "
               f"(equilibrium {level_eq:.4f}, off by {1000 * (statistics.mean(y) - level_eq):+.1f} mm), "
               f"range {min(y):.4f} to {max(y):.4f} m, standard deviation {1000 * statistics.pstdev(y):.1f} mm; x from {x[0]:.3f} to {x[-1]:.3f} m; "
-              f"draft below the wall level mean {1000 * statistics.mean(draft):.1f} mm (hydrostatic {1000 * R:.1f} mm)")
+              f"draft below the wall level mean {1000 * statistics.mean(draft):.1f} mm (hydrostatic {1000 * R:.1f} mm); "
+              f"wave energy 2 <E_kin> {waves:.3f} J/m")
 
 
 def main():
