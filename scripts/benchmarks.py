@@ -242,7 +242,11 @@ def write_report(args, records, spacings, finest, digest):
              f"`{commit}`, plunge binary {digest}. Machine: {cpu_model()}, {os.cpu_count()} cores (shared with "
              f"other work: wall times are indicative), {args.threads} solver thread(s) per run, {args.jobs} run(s) "
              f"at a time. Peak memory = the run's maximum resident set. A row ending in † was made by an earlier "
-             f"binary (its digest follows) and reused from the cache of out/benchmarks/.", ""]
+             f"binary (its digest follows) and reused from the cache of out/benchmarks/. The sections this script does "
+             f"not write (from \"Pressure solve against resolution\" on: scripts/pressure_scaling.py and the FMU's "
+             f"step cost) are kept from their own runs and dates, which may have been on another machine (the "
+             f"shared machine reported an Intel Xeon on 2026-12-14, an AMD EPYC on 2026-12-18): compare wall times within "
+             f"one table only.", ""]
     lines += reference_section(records, digest)
     lines += pass_cost_section(fresh=args.fresh)
     lines += optimisation_log()
@@ -280,8 +284,25 @@ def write_report(args, records, spacings, finest, digest):
     image = plot(records, spacings)
     if image:
         lines += ["## Error against wall time", "", f"![error against wall time]({image})", ""]
-    args.report.write_text("\n".join(lines) + "\n")
+    lines += foreign_sections(args.report, lines)
+    args.report.write_text("\n".join(lines).rstrip("\n") + "\n")
     print(f"wrote {args.report}")
+
+
+def foreign_sections(report, lines):
+    """The `## ` sections of the existing report that this script does not write (those of
+    scripts/pressure_scaling.py and the FMU's step cost), in their order: a full run rewrites its own
+    sections and keeps the others, which carry their own dates."""
+    if not report.is_file():
+        return []
+    own = {line for line in lines if line.startswith("## ")}
+    kept, keep = [], False
+    for line in report.read_text().rstrip("\n").split("\n"):
+        if line.startswith("## "):
+            keep = line not in own
+        if keep:
+            kept.append(line)
+    return kept + [""] if kept else []
 
 
 PASS_COST_TITLE = "## Cost of one step by pass, dx = 5 mm"
