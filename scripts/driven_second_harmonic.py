@@ -27,7 +27,6 @@ unexplained fraction of the fit with the second harmonic added; then the mean C,
 against the potential-flow amplitude ¾ |m_a'| A² ω².
 """
 import argparse
-import csv
 import importlib.util
 import math
 import sys
@@ -36,17 +35,19 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-spec = importlib.util.spec_from_file_location("pfam", HERE / "potential_flow_added_mass.py")
-pfam = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(pfam)
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, HERE / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+pfam = load("potential_flow_added_mass")
+read = load("driven_cylinder").read  # RUN_DIR/timeseries.csv as arrays by column
 
 RHO, G = 1000.0, 9.81
-
-
-def read(run_dir):
-    with open(Path(run_dir) / "timeseries.csv") as f:
-        rows = list(csv.DictReader(f))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
 def periods(ts, axis, frequency, radius):
