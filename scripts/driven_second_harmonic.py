@@ -27,25 +27,15 @@ unexplained fraction of the fit with the second harmonic added; then the mean C,
 against the potential-flow amplitude ¾ |m_a'| A² ω².
 """
 import argparse
-import importlib.util
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-
-
-def load(name):
-    spec = importlib.util.spec_from_file_location(name, HERE / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-pfam = load("potential_flow_added_mass")
-read = load("driven_cylinder").read  # RUN_DIR/timeseries.csv as arrays by column
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import potential_flow_added_mass as pfam  # noqa: E402
+from driven_cylinder import read  # noqa: E402  RUN_DIR/timeseries.csv as arrays by column
 
 RHO, G = 1000.0, 9.81
 
