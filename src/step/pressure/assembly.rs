@@ -99,38 +99,106 @@ impl PressureSystem {
 
 /// Assembles the system. Boundary rows' right-hand sides are left at zero: build the full one with
 /// [`PressureSystem::right_hand_side`] for the accelerations of the step.
+///
+/// Two parallel passes over the rows: the first counts each row's entries, the second writes them
+/// straight into the matrix's arrays, sized once. Rows built into per-task buffers and joined cost
+/// 8.7 ms of which 6.5 ms was the join and the page faults of its fresh memory (dx = 5 mm, 415 k
+/// entries, one thread; with glibc's allocator told never to return memory it took 3 ms).
 pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
     let (unknown_of, particle_of) = number_unknowns(inputs);
     let unknowns = particle_of.len();
-    // Rows are assembled in chunks on the pool's threads and concatenated in order.
-    const ROW_CHUNK: usize = 256;
-    let chunks: Vec<RowChunk> = (0..unknowns.div_ceil(ROW_CHUNK))
+    // Pass 1: entries per row (the diagonal and the off-diagonals).
+    let lengths: Vec<usize> = (0..unknowns)
         .into_par_iter()
-        .map(|c| {
-            let lo = c * ROW_CHUNK;
-            let hi = (lo + ROW_CHUNK).min(unknowns);
-            let mut chunk = RowChunk::with_capacity(hi - lo);
-            for u in lo..hi {
-                let p = particle_of[u] as usize;
-                let before = chunk.columns.len();
-                chunk.columns.push(u as u32);
-                chunk.values.push(0.0);
-                let (diagonal, rhs, lever) = if p < inputs.fluid_count {
-                    fluid_row(inputs, &unknown_of, p, &mut chunk)
-                } else {
-                    boundary_row(inputs, &unknown_of, p, &mut chunk)
-                };
-                chunk.values[before] = diagonal;
-                chunk.diagonal.push(diagonal);
-                chunk.rhs.push(rhs);
-                chunk.levers.push(lever);
-                chunk.lengths.push(chunk.columns.len() - before);
-            }
-            chunk
+        .with_min_len(ROW_CHUNK)
+        .map(|u| {
+            let mut count = 1;
+            row(inputs, &unknown_of, particle_of[u] as usize, |_, _| count += 1);
+            count
         })
         .collect();
-    concatenate(chunks, unknown_of, particle_of)
+    let mut row_start = Vec::with_capacity(unknowns + 1);
+    row_start.push(0);
+    let mut total = 0;
+    for &l in &lengths {
+        total += l;
+        row_start.push(total);
+    }
+    // Pass 2: each task writes its rows into its own stretch of the arrays.
+    let mut column = vec![0u32; total];
+    let mut value = vec![0.0; total];
+    let mut diagonal = vec![0.0; unknowns];
+    let mut rhs = vec![0.0; unknowns];
+    let mut neumann_lever = vec![Vector2::zeros(); unknowns];
+    let mut stretches = Vec::with_capacity(unknowns.div_ceil(ROW_CHUNK));
+    {
+        let (mut columns_left, mut values_left) = (column.as_mut_slice(), value.as_mut_slice());
+        let mut rows_left = (diagonal.as_mut_slice(), rhs.as_mut_slice(), neumann_lever.as_mut_slice());
+        for lo in (0..unknowns).step_by(ROW_CHUNK) {
+            let hi = (lo + ROW_CHUNK).min(unknowns);
+            let entries = row_start[hi] - row_start[lo];
+            let (c, c_rest) = std::mem::take(&mut columns_left).split_at_mut(entries);
+            let (v, v_rest) = std::mem::take(&mut values_left).split_at_mut(entries);
+            let (d, d_rest) = std::mem::take(&mut rows_left.0).split_at_mut(hi - lo);
+            let (b, b_rest) = std::mem::take(&mut rows_left.1).split_at_mut(hi - lo);
+            let (l, l_rest) = std::mem::take(&mut rows_left.2).split_at_mut(hi - lo);
+            stretches.push((lo, c, v, d, b, l));
+            (columns_left, values_left) = (c_rest, v_rest);
+            rows_left = (d_rest, b_rest, l_rest);
+        }
+    }
+    stretches
+        .into_par_iter()
+        .for_each(|(lo, columns, values, diagonals, rhs, levers)| {
+            let mut at = 0;
+            for offset in 0..diagonals.len() {
+                let u = lo + offset;
+                let first = at;
+                columns[at] = u as u32;
+                at += 1;
+                let (d, b, lever) = row(inputs, &unknown_of, particle_of[u] as usize, |c, v| {
+                    columns[at] = c;
+                    values[at] = v;
+                    at += 1;
+                });
+                values[first] = d;
+                diagonals[offset] = d;
+                rhs[offset] = b;
+                levers[offset] = lever;
+                debug_assert_eq!(at - first, lengths[u], "pass 2 wrote what pass 1 counted");
+            }
+        });
+    PressureSystem {
+        matrix: SparseMatrix {
+            row_start,
+            column,
+            value,
+            diagonal,
+        },
+        rhs,
+        unknown_of,
+        particle_of,
+        neumann_lever,
+    }
 }
+
+/// Row of particle `p` (fluid or boundary), its entries given to `entry`.
+#[inline(always)]
+fn row<F: FnMut(u32, f64)>(
+    inputs: &PoissonInputs,
+    unknown_of: &[u32],
+    p: usize,
+    entry: F,
+) -> (f64, f64, Vector2<f64>) {
+    if p < inputs.fluid_count {
+        fluid_row(inputs, unknown_of, p, entry)
+    } else {
+        boundary_row(inputs, unknown_of, p, entry)
+    }
+}
+
+/// Rows per task of the assembly.
+const ROW_CHUNK: usize = 256;
 
 /// Unknowns: the fluid particles not on the free surface, then the boundary particles with fluid in
 /// reach. Returns the unknown of each particle and the particle of each unknown.
@@ -154,37 +222,14 @@ fn number_unknowns(inputs: &PoissonInputs) -> (Vec<u32>, Vec<u32>) {
     (unknown_of, particle_of)
 }
 
-/// Rows of a run of unknowns, in compressed form.
-struct RowChunk {
-    lengths: Vec<usize>,
-    columns: Vec<u32>,
-    values: Vec<f64>,
-    diagonal: Vec<f64>,
-    rhs: Vec<f64>,
-    levers: Vec<Vector2<f64>>,
-}
-
-impl RowChunk {
-    fn with_capacity(rows: usize) -> Self {
-        Self {
-            lengths: Vec::with_capacity(rows),
-            columns: Vec::with_capacity(rows * 40),
-            values: Vec::with_capacity(rows * 40),
-            diagonal: Vec::with_capacity(rows),
-            rhs: Vec::with_capacity(rows),
-            levers: Vec::with_capacity(rows),
-        }
-    }
-}
-
-/// The off-diagonal entries of fluid row `p` (pushed onto `chunk`), and its diagonal, right-hand side
-/// and (zero) lever: Σⱼ aᵢⱼ (pᵢ − pⱼ) = −ρ₀ (∇·u*)ᵢ/Δt + Σ_known aᵢⱼ pⱼ [+ ∇pⁿ⁻¹·Σⱼ aᵢⱼ rᵢⱼ]
-/// [− γ (ρ₀ − ρᵢ)/Δt²].
+/// The off-diagonal entries of fluid row `p` (given to `entry` as column and value, in the order of
+/// the row), and its diagonal, right-hand side and (zero) lever: Σⱼ aᵢⱼ (pᵢ − pⱼ) = −ρ₀ (∇·u*)ᵢ/Δt +
+/// Σ_known aᵢⱼ pⱼ [+ ∇pⁿ⁻¹·Σⱼ aᵢⱼ rᵢⱼ] [− γ (ρ₀ − ρᵢ)/Δt²].
 fn fluid_row(
     inputs: &PoissonInputs,
     unknown_of: &[u32],
     p: usize,
-    chunk: &mut RowChunk,
+    mut entry: impl FnMut(u32, f64),
 ) -> (f64, f64, Vector2<f64>) {
     let nf = inputs.fluid_count;
     let mut diag = 0.0;
@@ -198,8 +243,7 @@ fn fluid_row(
         let j = nb.j as usize;
         let col = unknown_of[j];
         if col != NOT_AN_UNKNOWN {
-            chunk.columns.push(col);
-            chunk.values.push(-a);
+            entry(col, -a);
         } else if j < nf {
             known += a * inputs.dirichlet_pressure[j];
         }
@@ -217,13 +261,13 @@ fn fluid_row(
     (diag, b, Vector2::zeros())
 }
 
-/// The entries of boundary row `p` (pushed onto `chunk`), its unit diagonal, the known part of its
+/// The entries of boundary row `p` (given to `entry`), its unit diagonal, the known part of its
 /// right-hand side (Dirichlet neighbours) and its lever Σ_f W_wf (x_w − x_f) / Σ_f W_wf.
 fn boundary_row(
     inputs: &PoissonInputs,
     unknown_of: &[u32],
     p: usize,
-    chunk: &mut RowChunk,
+    mut entry: impl FnMut(u32, f64),
 ) -> (f64, f64, Vector2<f64>) {
     let list = inputs.boundary_neighbours.of(p - inputs.fluid_count);
     let total: f64 = list.iter().map(|nb| nb.w).sum();
@@ -249,51 +293,13 @@ fn boundary_row(
             lever += nb.r_ij * weight;
             let col = unknown_of[nb.j as usize];
             if col != NOT_AN_UNKNOWN && weight != 0.0 {
-                chunk.columns.push(col);
-                chunk.values.push(-weight);
+                entry(col, -weight);
             } else {
                 known_boundary += weight * inputs.dirichlet_pressure[nb.j as usize];
             }
         }
     }
     (1.0, known_boundary, lever)
-}
-
-/// The chunks' rows in order as one system.
-fn concatenate(
-    chunks: Vec<RowChunk>,
-    unknown_of: Vec<u32>,
-    particle_of: Vec<u32>,
-) -> PressureSystem {
-    let unknowns = particle_of.len();
-    let mut matrix = SparseMatrix {
-        row_start: Vec::with_capacity(unknowns + 1),
-        column: Vec::new(),
-        value: Vec::new(),
-        diagonal: Vec::with_capacity(unknowns),
-    };
-    let mut rhs = Vec::with_capacity(unknowns);
-    let mut neumann_lever = Vec::with_capacity(unknowns);
-    matrix.row_start.push(0);
-    for chunk in chunks {
-        let mut offset = *matrix.row_start.last().expect("row_start begins with 0");
-        for l in chunk.lengths {
-            offset += l;
-            matrix.row_start.push(offset);
-        }
-        matrix.column.extend(chunk.columns);
-        matrix.value.extend(chunk.values);
-        matrix.diagonal.extend(chunk.diagonal);
-        rhs.extend(chunk.rhs);
-        neumann_lever.extend(chunk.levers);
-    }
-    PressureSystem {
-        matrix,
-        rhs,
-        unknown_of,
-        particle_of,
-        neumann_lever,
-    }
 }
 
 /// Assembles the system with the free surface given by `dirichlet` / `dirichlet_pressure` (inside
