@@ -113,7 +113,9 @@ pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
         .with_min_len(ROW_CHUNK)
         .map(|u| {
             let mut count = 1;
-            row(inputs, &unknown_of, particle_of[u] as usize, |_, _| count += 1);
+            row(inputs, &unknown_of, particle_of[u] as usize, |_, _| {
+                count += 1
+            });
             count
         })
         .collect();
@@ -133,7 +135,11 @@ pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
     let mut stretches = Vec::with_capacity(unknowns.div_ceil(ROW_CHUNK));
     {
         let (mut columns_left, mut values_left) = (column.as_mut_slice(), value.as_mut_slice());
-        let mut rows_left = (diagonal.as_mut_slice(), rhs.as_mut_slice(), neumann_lever.as_mut_slice());
+        let mut rows_left = (
+            diagonal.as_mut_slice(),
+            rhs.as_mut_slice(),
+            neumann_lever.as_mut_slice(),
+        );
         for lo in (0..unknowns).step_by(ROW_CHUNK) {
             let hi = (lo + ROW_CHUNK).min(unknowns);
             let entries = row_start[hi] - row_start[lo];

@@ -567,9 +567,8 @@ impl BodyCoupling<'_> {
     ) -> Result<Responses, SimulationError> {
         let (ctx, inputs) = (self.ctx, self.inputs);
         let body_start = inputs.previous.body_start;
-        let mut responses = [Vec::new(), Vec::new()];
-        let mut forces = [Vector2::zeros(); 2];
-        for (axis, response) in responses.iter_mut().enumerate() {
+        // The response to a unit acceleration along `axis`, warm-started, and its solve's iterations.
+        let response = |axis: usize| -> Result<(Vec<f64>, Vector2<f64>, u64), SimulationError> {
             let mut unit = Vector2::zeros();
             unit[axis] = 1.0;
             let gma = |w: usize| {
@@ -584,6 +583,7 @@ impl BodyCoupling<'_> {
             let mut x: Vec<f64> = (self.system.particle_of.iter())
                 .map(|&p| stored.get(p as usize).copied().unwrap_or(0.0))
                 .collect();
+            let mut iterations = 0;
             if refresh {
                 // A free body needs the responses only to close Newton's law (see
                 // `response_tolerance`); a prescribed body reports them as its added mass.
@@ -596,12 +596,18 @@ impl BodyCoupling<'_> {
                 let rhs = self
                     .system
                     .right_hand_side(nf, ctx.rest_density, false, gma);
-                *iterations += self.solver.solve(&rhs, &mut x, tolerance)?;
+                iterations = self.solver.solve(&rhs, &mut x, tolerance)?;
             }
-            forces[axis] = self.force(&x, false, &gma);
-            *response = x;
-        }
-        Ok((responses, forces))
+            let force = self.force(&x, false, &gma);
+            Ok((x, force, iterations))
+        };
+        // The two solves side by side: each is the same arithmetic as alone (every reduction in a fixed
+        // order), and at two threads each keeps one thread busy instead of both meeting at the ~50
+        // joins of every BiCGSTAB iteration of one solve.
+        let (x, y) = rayon::join(|| response(0), || response(1));
+        let ((x, force_x, iterations_x), (y, force_y, iterations_y)) = (x?, y?);
+        *iterations += iterations_x + iterations_y;
+        Ok(([x, y], [force_x, force_y]))
     }
 
     /// A field of one value per unknown as one value per particle (zero where not an unknown).
