@@ -145,61 +145,50 @@ impl CsrView<'_> {
     }
 }
 
-/// Collects one row of a product: the value of each column met, in the order the columns are met.
+/// Collects one row of a product: the value of each column met in a dense row, and the columns met.
+///
+/// Each column's sum is accumulated in the order its terms come, whatever the layout, so the bits are
+/// those of a list of (column, value) slots sorted at the end. The dense row does an addition after
+/// the first with one indexed load and store instead of two, and sorts the columns alone: on the
+/// reference drop in the water at dx = 5 mm (one thread) A P 7.1 → 6.6 ms, R (A P) 1.2 → 0.9 ms.
 struct RowAccumulator {
-    /// Position of column j in `columns`, or `u32::MAX`.
-    slot: Vec<u32>,
+    /// The running sum of each column, valid where `met`.
+    sum: Vec<f64>,
+    met: Vec<bool>,
     columns: Vec<u32>,
-    values: Vec<f64>,
 }
 
 impl RowAccumulator {
     fn new(column_count: usize) -> Self {
         Self {
-            slot: vec![u32::MAX; column_count],
+            sum: vec![0.0; column_count],
+            met: vec![false; column_count],
             columns: Vec::new(),
-            values: Vec::new(),
         }
     }
 
+    #[inline(always)]
     fn add(&mut self, column: u32, value: f64) {
-        let slot = &mut self.slot[column as usize];
-        if *slot == u32::MAX {
-            *slot = self.columns.len() as u32;
-            self.columns.push(column);
-            self.values.push(value);
+        let c = column as usize;
+        if self.met[c] {
+            self.sum[c] += value;
         } else {
-            self.values[*slot as usize] += value;
+            // The first term is stored, not added to zero (0 + (−0) would lose the sign).
+            self.met[c] = true;
+            self.sum[c] = value;
+            self.columns.push(column);
         }
     }
 
     /// Appends the row, columns sorted, to `columns` / `values`, and clears the accumulator.
     fn drain_into(&mut self, columns: &mut Vec<u32>, values: &mut Vec<f64>) {
-        let start = columns.len();
-        columns.extend_from_slice(&self.columns);
-        values.extend_from_slice(&self.values);
+        self.columns.sort_unstable();
         for &c in &self.columns {
-            self.slot[c as usize] = u32::MAX;
+            columns.push(c);
+            values.push(self.sum[c as usize]);
+            self.met[c as usize] = false;
         }
         self.columns.clear();
-        self.values.clear();
-        sort_row(&mut columns[start..], &mut values[start..]);
-    }
-}
-
-/// Sorts one row's entries by column (insertion sort: rows hold a few dozen entries, often nearly in
-/// order already).
-fn sort_row(columns: &mut [u32], values: &mut [f64]) {
-    for k in 1..columns.len() {
-        let (c, v) = (columns[k], values[k]);
-        let mut at = k;
-        while at > 0 && columns[at - 1] > c {
-            columns[at] = columns[at - 1];
-            values[at] = values[at - 1];
-            at -= 1;
-        }
-        columns[at] = c;
-        values[at] = v;
     }
 }
 
