@@ -58,6 +58,10 @@ pub struct SimulationState {
     /// Work on the fluid by pass since t = 0 (all zero unless `probes.energy_budget`).
     #[serde(default)]
     pub energy_budget: EnergyBudget,
+    /// Fluid particles separated from the body in the last step (`numerics.separation_memory` starts
+    /// the next step from them); empty without separation.
+    #[serde(default)]
+    pub separated: Vec<bool>,
 }
 
 impl SimulationState {
@@ -72,6 +76,7 @@ impl SimulationState {
             body_start: self.particles.body_start,
             responses: [&self.response_x, &self.response_y],
             steps: self.steps,
+            separated: &self.separated,
         }
     }
 
@@ -208,6 +213,7 @@ impl Simulation {
             ppe_iterations_total: 0,
             particles_reflected: 0,
             energy_budget: EnergyBudget::default(),
+            separated: Vec::new(),
         };
         Ok(Self {
             scene,
@@ -639,6 +645,7 @@ fn move_passes(
         move_particles(&mut p.position[..nf], &corrected.velocity, dt)
     });
     particles.pressure = outcome.pressure;
+    st.separated = outcome.separated;
     // 7. The body moves with its acceleration and carries its particles.
     if let (Some(b), Some(body)) = (st.body.as_mut(), outcome.body) {
         let velocity_before = b.velocity;

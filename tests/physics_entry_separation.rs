@@ -111,3 +111,65 @@ fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
         b.mass
     );
 }
+
+/// The Greenhow & Lin entry at dx = 10 mm, Courant 0.2, to 0.12 s: the body's vertical load after each
+/// step (from 10 ms on), the penetration at the end and the PPE iterations of all steps.
+fn entry_loads(overrides: &[&str]) -> (Vec<f64>, f64, u64) {
+    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
+    let mut sets = vec!["numerics.dx=0.01".to_string()];
+    sets.extend(overrides.iter().map(|s| s.to_string()));
+    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
+    let mut sim = Simulation::new(scene).expect("simulation");
+    let depth = sim.scene().basin.water_depth;
+    let mut loads = Vec::new();
+    while sim.time() < 0.12 {
+        let dt = sim.stable_dt().min(0.12 - sim.time()).max(1e-6);
+        sim.step(dt).expect("step");
+        if sim.time() > 0.01 {
+            loads.push(sim.state().body_load.total().y);
+        }
+    }
+    let b = sim.body().expect("a body");
+    (loads, depth - b.bottom(), sim.state().ppe_iterations_total)
+}
+
+/// Step-to-step roughness of a series: the standard deviation of its second differences over its own.
+fn roughness(values: &[f64]) -> f64 {
+    let std = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    };
+    let second: Vec<f64> = values
+        .windows(3)
+        .map(|w| w[2] - 2.0 * w[1] + w[0])
+        .collect();
+    std(&second) / std(values)
+}
+
+/// Grown afresh every step from the free surface, the separated set beside the entering cylinder gains
+/// and loses about 40 % of its particles from one step to the next, and the added mass with it: the
+/// load flickers step to step. Started from the last step's set, with water let back where its row
+/// says it would be pressed (`numerics.separation_memory`), the load is smoother, the penetration the
+/// same within a millimetre and the re-solves rarer (docs/validation.md, "Separation with memory").
+#[test]
+fn separation_with_memory_gives_a_smoother_load_and_the_same_entry() {
+    let (fresh, h_fresh, it_fresh) = entry_loads(&["numerics.separation_memory=false"]);
+    let (kept, h_kept, it_kept) = entry_loads(&["numerics.separation_memory=true"]);
+    let (r_fresh, r_kept) = (roughness(&fresh), roughness(&kept));
+    println!(
+        "roughness {r_fresh:.3} -> {r_kept:.3}; H(0.12 s) {h_fresh:.4} -> {h_kept:.4} m; \
+         PPE iterations {it_fresh} -> {it_kept}"
+    );
+    assert!(
+        r_kept < 0.6 * r_fresh,
+        "the load's step-to-step roughness only went from {r_fresh:.3} to {r_kept:.3}"
+    );
+    assert!(
+        (h_kept - h_fresh).abs() < 1.5e-3,
+        "the penetration moved from {h_fresh:.4} to {h_kept:.4} m"
+    );
+    assert!(
+        it_kept < it_fresh,
+        "{it_kept} PPE iterations with memory against {it_fresh} without"
+    );
+}

@@ -201,6 +201,13 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          pressure is solved again; off, the water never leaves the body",
     ),
     key(
+        "numerics.separation_memory",
+        "",
+        "with body_separation: a step starts from the last step's separated water where it still \
+         touches the body, and lets it return where its row says it would be pressed, instead of \
+         growing the separated set afresh from the free surface every step",
+    ),
+    key(
         "numerics.dry_body_atmosphere",
         "",
         "ring particles of the body in air (no fluid particle within 1.5 dx of the surface point nearest \

@@ -214,6 +214,18 @@ pub struct Numerics {
     /// 2026-12-17 (with `dry_body_atmosphere`: docs/validation.md, "The dry part of the body"); false is
     /// the seed's scheme, where the water never leaves the body.
     pub body_separation: bool,
+    /// With `body_separation`: a step starts from the last step's separated water (where it still
+    /// touches the body) and lets it return where its row's multiplier says it would be pressed
+    /// ([`crate::step::pressure::assembly::row_pressure`] > 0), instead of growing the separated set
+    /// afresh from the free surface every step. Without it the set of ~10–20 particles beside an
+    /// entering cylinder gains and loses about 40 % of itself from one step to the next, and with it
+    /// the added mass (G&L at dx = 5 mm, 0.02–0.05 s: last step's responses are 39 % off this step's
+    /// in the median, against 1 % with separation off). With it the load is 3–7 times smoother step to
+    /// step and the solves take 20–35 % fewer iterations, but at Courant 0.05 and dx = 5 mm a splash
+    /// particle is thrown to 6.8 m/s and the steps collapse, and the 750 drop's wall loads are 13.5 %
+    /// apart left and right (6.5 % without): default false (docs/validation.md, "Separation with
+    /// memory").
+    pub separation_memory: bool,
     /// Ring particles of the body in air (no fluid particle within 1.5 dx of the surface point nearest
     /// them) carry the atmosphere's pressure in the body's load, not the Neumann extrapolation
     /// p_w = p_f + ρ₀ (g − a_w)·(x_w − x_f), which above the water line continues the hydrostatic
@@ -255,6 +267,7 @@ impl Default for Numerics {
             surface_pressure_offset: true,
             free_surface_threshold: 1.5,
             body_separation: true,
+            separation_memory: false,
             dry_body_atmosphere: true,
             threads: 0,
         }

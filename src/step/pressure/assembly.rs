@@ -235,6 +235,20 @@ fn fluid_row(
     inputs: &PoissonInputs,
     unknown_of: &[u32],
     p: usize,
+    entry: impl FnMut(u32, f64),
+) -> (f64, f64, Vector2<f64>) {
+    let unknown = |j: usize| unknown_of[j];
+    fluid_row_with(inputs, &unknown, p, inputs.dirichlet_pressure, entry)
+}
+
+/// [`fluid_row`] with the unknown of each particle from `unknown_of` and the known pressures from
+/// `known_pressure` (of the fluid particles that are not unknowns).
+#[inline(always)]
+fn fluid_row_with(
+    inputs: &PoissonInputs,
+    unknown_of: &impl Fn(usize) -> u32,
+    p: usize,
+    known_pressure: &[f64],
     mut entry: impl FnMut(u32, f64),
 ) -> (f64, f64, Vector2<f64>) {
     let nf = inputs.fluid_count;
@@ -242,16 +256,15 @@ fn fluid_row(
     let mut known = 0.0;
     let mut linear_bias = Vector2::zeros();
     for nb in inputs.fluid_neighbours.of(p) {
-        let r_sq = nb.r_ij.norm_squared();
-        let a = -2.0 * inputs.volume * r_sq * nb.dw / (r_sq + inputs.eta_squared);
+        let a = laplacian_weight(inputs, nb);
         diag += a;
         linear_bias += nb.r_ij * a;
         let j = nb.j as usize;
-        let col = unknown_of[j];
+        let col = unknown_of(j);
         if col != NOT_AN_UNKNOWN {
             entry(col, -a);
         } else if j < nf {
-            known += a * inputs.dirichlet_pressure[j];
+            known += a * known_pressure[j];
         }
     }
     let dt = inputs.dt;
@@ -265,6 +278,37 @@ fn fluid_row(
         b -= inputs.density_invariance * (inputs.rest_density - inputs.density[p]) / (dt * dt);
     }
     (diag, b, Vector2::zeros())
+}
+
+/// The pressure fluid row `p`'s equation would give particle `p` with every neighbour at `pressure`
+/// (one value per particle): pᵢ = (bᵢ + Σⱼ aᵢⱼ pⱼ) / Σⱼ aᵢⱼ, one Jacobi update of the row. For a
+/// particle whose pressure is given (separated water at p = 0) its sign is the sign of the row's
+/// multiplier: positive, the water there would be pressed, not pulled, were it left free.
+pub fn row_pressure(inputs: &PoissonInputs, p: usize, pressure: &[f64]) -> f64 {
+    let all_known = |_: usize| NOT_AN_UNKNOWN;
+    let mut pulled = 0.0;
+    let (diagonal, b, _) = fluid_row_with(inputs, &all_known, p, pressure, |_, _| {});
+    for nb in inputs.fluid_neighbours.of(p) {
+        if nb.j as usize >= inputs.fluid_count {
+            // Boundary neighbours are not in `fluid_row`'s known sum (their rows are unknowns).
+            pulled += laplacian_weight(inputs, nb) * pressure[nb.j as usize];
+        }
+    }
+    if diagonal > 0.0 {
+        (b + pulled) / diagonal
+    } else {
+        0.0
+    }
+}
+
+/// aᵢⱼ = −2 Vⱼ rᵢⱼ·∇Wᵢⱼ / (rᵢⱼ² + η²) of one pair.
+#[inline(always)]
+fn laplacian_weight(
+    inputs: &PoissonInputs,
+    nb: &crate::solver::neighbour_search::Neighbour,
+) -> f64 {
+    let r_sq = nb.r_ij.norm_squared();
+    -2.0 * inputs.volume * r_sq * nb.dw / (r_sq + inputs.eta_squared)
 }
 
 /// The entries of boundary row `p` (given to `entry`), its unit diagonal, the known part of its

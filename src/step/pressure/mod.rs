@@ -41,6 +41,8 @@ pub struct PreviousStep<'a> {
     pub responses: [&'a [f64]; 2],
     /// Steps taken so far (a free body re-solves its responses every `added_mass_refresh` of them).
     pub steps: u64,
+    /// Fluid particles that separated from the body in the last step (empty: none, or not recorded).
+    pub separated: &'a [bool],
 }
 
 /// What the pressure pass reads besides the step's constants.
@@ -69,6 +71,8 @@ pub struct PressureOutcome {
     /// Solver iterations of all solves of the step.
     pub iterations: u64,
     pub body: Option<BodyOutcome>,
+    /// Fluid particles separated from the body in this step (empty without separation).
+    pub separated: Vec<bool>,
 }
 
 /// The body's side of the pressure pass.
@@ -112,34 +116,81 @@ pub fn solve_pressure(
         }
         _ => Vec::new(),
     };
+    let nf = inputs.divergence.len();
     let mut given = GivenPressure {
         dirichlet: inputs.surface.free_surface.clone(),
         pressure: inputs.surface.pressure.clone(),
         dry,
+        separated: vec![false; if solves > 1 { nf } else { 0 }],
     };
+    let memory = solves > 1 && ctx.numerics.separation_memory;
+    if memory {
+        // Last step's separated water starts separated where it still touches the body.
+        let lists = &inputs.neighbours.fluid;
+        let body_start = inputs.previous.body_start;
+        for (i, _) in (inputs.previous.separated.iter().enumerate()).filter(|(_, &s)| s) {
+            let touches = lists.of(i).iter().any(|nb| nb.j as usize >= body_start);
+            if i < nf && !given.dirichlet[i] && touches {
+                given.dirichlet[i] = true;
+                given.pressure[i] = 0.0;
+                given.separated[i] = true;
+            }
+        }
+    }
     let mut warm = inputs.previous.pressure.to_vec();
     let mut iterations = 0;
     let mut solve = 1;
     loop {
-        let separate = |pressure: &[f64]| separating_particles(inputs, &given.dirichlet, pressure);
-        let may_separate: Option<&SeparationTest> = (solve < solves).then_some(&separate);
-        let (mut outcome, separating) =
+        let changes = |pressure: &[f64]| {
+            let mut flips = separating_particles(inputs, &given.dirichlet, pressure);
+            if memory {
+                flips.extend(reattaching_particles(ctx, inputs, &given, pressure));
+            }
+            flips
+        };
+        let may_separate: Option<&SeparationTest> = (solve < solves).then_some(&changes);
+        let (mut outcome, flips) =
             solve_with_given(ctx, inputs, &given, &warm, may_separate, timings)?;
         iterations += outcome.iterations;
-        if separating.is_empty() {
+        if flips.is_empty() {
             outcome.iterations = iterations;
+            outcome.separated = given.separated;
             return Ok(outcome);
         }
-        for i in separating {
-            given.dirichlet[i] = true;
-            given.pressure[i] = 0.0;
+        for i in flips {
+            if given.separated[i] {
+                given.dirichlet[i] = false;
+                given.pressure[i] = inputs.surface.pressure[i];
+                given.separated[i] = false;
+            } else {
+                given.dirichlet[i] = true;
+                given.pressure[i] = 0.0;
+                given.separated[i] = true;
+            }
         }
         warm = outcome.pressure;
         solve += 1;
     }
 }
 
-/// The fluid particles that separate given a solved pressure (one value per particle).
+/// Separated particles whose water would be pressed, not pulled, were they free
+/// ([`assembly::row_pressure`] > 0 with the solved `pressure`): with `numerics.separation_memory`
+/// the water returns to the body there. The active set of p ≥ 0 is then a complementarity condition
+/// (given p = 0 only where the row's multiplier says suction) rather than a set grown afresh each step.
+fn reattaching_particles(
+    ctx: &StepContext,
+    inputs: &PressureInputs,
+    given: &GivenPressure,
+    pressure: &[f64],
+) -> Vec<usize> {
+    let poisson = poisson_inputs(ctx, inputs, given);
+    (0..given.separated.len())
+        .filter(|&i| given.separated[i] && assembly::row_pressure(&poisson, i, pressure) > 0.0)
+        .collect()
+}
+
+/// The fluid particles whose given pressure changes (they separate, or return to the body) given a
+/// solved pressure (one value per particle).
 type SeparationTest<'a> = dyn Fn(&[f64]) -> Vec<usize> + 'a;
 
 /// Most solves of one step with `numerics.body_separation` (the first and its re-solves).
@@ -152,6 +203,9 @@ struct GivenPressure {
     pressure: Vec<f64>,
     /// Per body particle (empty: none dry).
     dry: Vec<bool>,
+    /// Per fluid particle: given p = 0 because the water separated from the body (empty without
+    /// separation).
+    separated: Vec<bool>,
 }
 
 /// A body particle is in air when no fluid particle lies within this many dx of the point of the
@@ -343,6 +397,7 @@ fn solve_with_given(
             pressure,
             iterations,
             body: None,
+            separated: Vec::new(),
         };
         return Ok((outcome, separating));
     };
@@ -396,6 +451,7 @@ fn solve_with_given(
         pressure,
         iterations,
         body: Some(body),
+        separated: Vec::new(),
     };
     Ok((outcome, separating))
 }
