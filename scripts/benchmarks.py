@@ -349,7 +349,8 @@ def reference_section(records, digest):
     if not any(rows.values()):
         return []
     lines = ["## Reference run: scenes/seed_rho500.toml, dx = 5 mm, t_end = 1 s", "",
-             "Targets: under 60 s of wall time on 2 cores, under 500 MB peak memory. The run is one at a time "
+             "Targets: at most 30 s of wall time on 2 cores (issue 15; the budget before it was 60 s), under 500 MB "
+             "peak memory. The run is one at a time "
              "(no other run of this script beside it).", "",
              "threads | particles | steps | PPE iterations/step | wall time [s] | ns/particle-step | peak memory [MB] "
              "| speed-up over 1 thread", "--- | --- | --- | --- | --- | --- | --- | ---"]
