@@ -58,8 +58,8 @@ pub struct SimulationState {
     /// Work on the fluid by pass since t = 0 (all zero unless `probes.energy_budget`).
     #[serde(default)]
     pub energy_budget: EnergyBudget,
-    /// Fluid particles separated from the body in the last step (`numerics.separation_memory` starts
-    /// the next step from them); empty without separation.
+    /// Fluid particles separated from the body in the last step, which `numerics.separation_memory`
+    /// starts the next step from; empty without that option.
     #[serde(default)]
     pub separated: Vec<bool>,
 }

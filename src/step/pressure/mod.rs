@@ -71,7 +71,8 @@ pub struct PressureOutcome {
     /// Solver iterations of all solves of the step.
     pub iterations: u64,
     pub body: Option<BodyOutcome>,
-    /// Fluid particles separated from the body in this step (empty without separation).
+    /// Fluid particles separated from the body in this step (kept only with
+    /// `numerics.separation_memory`; empty otherwise).
     pub separated: Vec<bool>,
 }
 
@@ -117,13 +118,13 @@ pub fn solve_pressure(
         _ => Vec::new(),
     };
     let nf = inputs.divergence.len();
+    let memory = solves > 1 && ctx.numerics.separation_memory;
     let mut given = GivenPressure {
         dirichlet: inputs.surface.free_surface.clone(),
         pressure: inputs.surface.pressure.clone(),
         dry,
-        separated: vec![false; if solves > 1 { nf } else { 0 }],
+        separated: vec![false; if memory { nf } else { 0 }],
     };
-    let memory = solves > 1 && ctx.numerics.separation_memory;
     if memory {
         // Last step's separated water starts separated where it still touches the body.
         let lists = &inputs.neighbours.fluid;
@@ -158,14 +159,16 @@ pub fn solve_pressure(
             return Ok(outcome);
         }
         for i in flips {
-            if given.separated[i] {
-                given.dirichlet[i] = false;
-                given.pressure[i] = inputs.surface.pressure[i];
-                given.separated[i] = false;
+            // Without memory every flip is water separating (nothing returns).
+            let returns = memory && given.separated[i];
+            given.dirichlet[i] = !returns;
+            given.pressure[i] = if returns {
+                inputs.surface.pressure[i]
             } else {
-                given.dirichlet[i] = true;
-                given.pressure[i] = 0.0;
-                given.separated[i] = true;
+                0.0
+            };
+            if memory {
+                given.separated[i] = !returns;
             }
         }
         warm = outcome.pressure;
@@ -203,8 +206,8 @@ struct GivenPressure {
     pressure: Vec<f64>,
     /// Per body particle (empty: none dry).
     dry: Vec<bool>,
-    /// Per fluid particle: given p = 0 because the water separated from the body (empty without
-    /// separation).
+    /// Per fluid particle: given p = 0 because the water separated from the body (kept only with
+    /// `numerics.separation_memory`; empty otherwise).
     separated: Vec<bool>,
 }
 
