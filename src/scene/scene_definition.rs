@@ -220,11 +220,11 @@ pub struct Numerics {
     /// afresh from the free surface every step. Without it the set of ~10–20 particles beside an
     /// entering cylinder gains and loses about 40 % of itself from one step to the next, and with it
     /// the added mass (G&L at dx = 5 mm, 0.02–0.05 s: last step's responses are 39 % off this step's
-    /// in the median, against 1 % with separation off). With it the entry's load is 1.4–7 times smoother step
-    /// to step and the solves take 12–35 % fewer iterations, but at Courant 0.05 and dx = 5 mm a splash
-    /// particle is thrown to 6.8 m/s and the steps collapse, and the 750 drop's wall loads are 13.5 %
-    /// apart left and right (6.5 % without): default false (docs/validation.md, "Separation with
-    /// memory").
+    /// in the median, against 1 % with separation off). With it the entry's load is 1.4–7 times
+    /// smoother step to step and the solves take 12–35 % fewer iterations, but at Courant 0.05 and
+    /// dx = 5 mm a splash particle is thrown to 6.8 m/s and the steps collapse, and the 750 drop's wall
+    /// loads are 13.5 % apart left and right (6.5 % without): default false (docs/validation.md,
+    /// "Separation with memory").
     pub separation_memory: bool,
     /// Ring particles of the body in air (no fluid particle within 1.5 dx of the surface point nearest
     /// them) carry the atmosphere's pressure in the body's load, not the Neumann extrapolation
