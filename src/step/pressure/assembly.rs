@@ -103,7 +103,8 @@ impl PressureSystem {
 /// Two parallel passes over the rows: the first counts each row's entries, the second writes them
 /// straight into the matrix's arrays, sized once. Rows built into per-task buffers and joined cost
 /// 8.7 ms of which 6.5 ms was the join and the page faults of its fresh memory (dx = 5 mm, 415 k
-/// entries, one thread; with glibc's allocator told never to return memory it took 3 ms).
+/// entries, one thread); the assembly pass of a step (two assemblies) took 18.4 ms that way, 7.7 ms
+/// with glibc's allocator told never to return memory, and takes 8.1 ms with the two passes.
 pub fn assemble(inputs: &PoissonInputs) -> PressureSystem {
     let (unknown_of, particle_of) = number_unknowns(inputs);
     let unknowns = particle_of.len();

@@ -130,8 +130,8 @@ pub fn solve_pressure(
         let lists = &inputs.neighbours.fluid;
         let body_start = inputs.previous.body_start;
         for (i, _) in (inputs.previous.separated.iter().enumerate()).filter(|(_, &s)| s) {
-            let touches = lists.of(i).iter().any(|nb| nb.j as usize >= body_start);
-            if i < nf && !given.dirichlet[i] && touches {
+            let touches = |i: usize| lists.of(i).iter().any(|nb| nb.j as usize >= body_start);
+            if i < nf && !given.dirichlet[i] && touches(i) {
                 given.dirichlet[i] = true;
                 given.pressure[i] = 0.0;
                 given.separated[i] = true;
