@@ -176,12 +176,17 @@ pub struct Numerics {
     /// to 2026-12-18, the Greenhow & Lin entry at dx = 5 mm moved +0.7 then +1.2 mm as the Courant
     /// number halved from 0.2 to 0.05, where every step's responses give +1.4 then +0.9 mm).
     pub added_mass_refresh: usize,
-    /// Relative residual at which a free body's two added-mass response solves stop (default 1e-3). They
+    /// Relative residual at which a free body's two added-mass response solves stop (default 1e-1). They
     /// enter the pressure only multiplied by the change of the body's acceleration within a step, and
     /// Newton's law through the 2×2 added-mass matrix, where an error δM moves the acceleration by
     /// δM (a − a₀)/(m + M): at 1e-6 they took half of all iterations of a water entry, and 1e-3 moved its
-    /// penetration by 1e-11 m. The estimate a prescribed body reports (the FMU's `added_mass` output)
-    /// is solved to `ppe_tolerance`.
+    /// penetration by 1e-11 m. The residual is loose for what it buys: a response's right-hand side lives
+    /// on the body's Neumann rows only (‖b‖ ~ ρ₀ dx), the fluid rows' entries are ~10⁴ larger, so even
+    /// the warm start (last step's responses) is 10²–10⁴ ‖b‖ off in that norm while its field is close.
+    /// Greenhow & Lin at dx 5 mm: 1e-1 against 1e-3 moved the added mass by ≤ 4e-6 of itself and the
+    /// penetration by 1.4e-8 m, with 16.8 instead of 20.7 PPE iterations per step; 3e-1 moved the added
+    /// mass by 3.5 % in a step (docs/benchmarks.md). The estimate a prescribed body reports (the FMU's
+    /// `added_mass` output) is solved to `ppe_tolerance`.
     pub response_tolerance: f64,
     /// α of a numerical viscosity ν_a = α h c₀ between fluid particles, c₀ = √(g H₀) the gravity-wave speed
     /// of the initial water, added to ν in the Morris term (not against walls or the body, whose friction
@@ -258,7 +263,7 @@ impl Default for Numerics {
             density_invariance: 0.02,
             density_near_body: DensityNearBody::DiscIntegral,
             added_mass_refresh: 1,
-            response_tolerance: 1e-3,
+            response_tolerance: 1e-1,
             artificial_viscosity: 0.005,
             shifting: true,
             shifting_coefficient: 4.0,
