@@ -11,6 +11,8 @@ For each run directory (a `scenes/seed_rhoR.toml` run to 3 s with `--set probes.
   rise of the water by the floating body's displacement (the bar: within 1 %);
 - late peak: the largest wall-load sample after 2 s over the settled load (the bar: ≤ 2).
 
+A run shorter than 3 s (an ensemble of the symmetry figure, say) gets the first two only.
+
 Usage: scripts/drop_checks.py RUN_DIR [RUN_DIR ...]  (each with timeseries.csv and summary.json; the body's
 density is read from the scene's file name in summary.json, seed_rhoR.toml); prints one line per run.
 """
@@ -53,12 +55,17 @@ def check(run):
     asym = max(abs(l - r) / (0.5 * (l + r)) for ti, l, r in zip(t, left, right) if ti <= 1.5 and l + r > 0)
     rise_d = density * math.pi * RADIUS**2 / (RHO * WIDTH)
     expected = 0.5 * RHO * G * (DEPTH + rise_d) ** 2
-    last = [r for ti, r in zip(t, c["wall_right_force"]) if ti >= t[-1] - 1.0]
-    settled = sum(last) / len(last)
-    late = max(max(l, r) for ti, l, r in zip(t, c["wall_left_force"], c["wall_right_force"]) if ti > 2.0)
-    print(f"{run.name}: density {density:.0f}: energy rise {rise:+.3f} J/m; L/R (50 ms means, t ≤ 1.5 s) "
-          f"{100 * asym:.1f} %; settled {settled:.1f} N/m against {expected:.1f} ({100 * (settled / expected - 1):+.2f} %); "
-          f"after 2 s max {late:.0f} N/m = {late / settled:.2f} × settled")
+    line = f"{run.name}: density {density:.0f}: energy rise {rise:+.3f} J/m; L/R (50 ms means, t ≤ 1.5 s) {100 * asym:.1f} %"
+    # The settled load and the late peak need the waves to have passed: only for runs of 3 s (the bars').
+    if t[-1] >= 3.0 - 1e-9:
+        last = [r for ti, r in zip(t, c["wall_right_force"]) if ti >= t[-1] - 1.0]
+        settled = sum(last) / len(last)
+        late = max(max(l, r) for ti, l, r in zip(t, c["wall_left_force"], c["wall_right_force"]) if ti > 2.0)
+        line += (f"; settled {settled:.1f} N/m against {expected:.1f} ({100 * (settled / expected - 1):+.2f} %); "
+                 f"after 2 s max {late:.0f} N/m = {late / settled:.2f} × settled")
+    else:
+        line += f"; ends at {t[-1]:.2f} s: no settled load or late peak (they need 3 s)"
+    print(line)
 
 
 if __name__ == "__main__":

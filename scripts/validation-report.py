@@ -168,6 +168,7 @@ def main():
                 "floor friction), by 3–10 % early on and up to about 20 % later.", ""]
 
     rows = []
+    plots_copied = {}
     os.makedirs(IMAGES, exist_ok=True)
     for rho in [250, 500, 750]:
         for dx in ["10", "5"]:
@@ -185,10 +186,15 @@ def main():
                 source = os.path.join(run["folder"], f"{plot}.png")
                 if os.path.exists(source) and dx == "5":
                     shutil.copy(source, os.path.join(IMAGES, f"seed_rho{rho}_{plot}.png"))
+                    plots_copied.setdefault(rho, []).append(plot)
     if rows:
         out += ["## The reference drops (released from rest, centre at (0.5, 0.855) m)", "",
                 "density | " + COST_HEADER + " | t reached [s] | max penetration [m] | submerged (> D) | max run-up [m] | max wall load [N/m] | stopped",
                 "--- | " * 13 + "---", *rows, ""]
+        if plots_copied:
+            out += ["The dx = 5 mm runs' plots: " + "; ".join(
+                f"{rho}: " + ", ".join(f"[{plot.replace('_', ' ')}](images/seed_rho{rho}_{plot}.png)" for plot in plots)
+                for rho, plots in plots_copied.items()) + ".", ""]
 
     for prefix, title, plots in [
             ("settle", "", True),
