@@ -180,13 +180,15 @@ pub struct Numerics {
     /// enter the pressure only multiplied by the change of the body's acceleration within a step, and
     /// Newton's law through the 2×2 added-mass matrix, where an error δM moves the acceleration by
     /// δM (a − a₀)/(m + M): at 1e-6 they took half of all iterations of a water entry, and 1e-3 moved its
-    /// penetration by 1e-11 m. The residual is loose for what it buys: a response's right-hand side lives
-    /// on the body's Neumann rows only (‖b‖ ~ ρ₀ dx), the fluid rows' entries are ~10⁴ larger, so even
-    /// the warm start (last step's responses) is 10²–10⁴ ‖b‖ off in that norm while its field is close.
-    /// Greenhow & Lin at dx 5 mm: 1e-1 against 1e-3 moved the added mass by ≤ 4e-6 of itself and the
-    /// penetration by 1.4e-8 m, with 16.8 instead of 20.7 PPE iterations per step; 3e-1 moved the added
-    /// mass by 3.5 % in a step (docs/benchmarks.md). The estimate a prescribed body reports (the FMU's
-    /// `added_mass` output) is solved to `ppe_tolerance`.
+    /// penetration by 1e-11 m. A relative residual is a strict measure here: a response's right-hand side
+    /// lives on the body's Neumann rows only (‖b‖ ~ ρ₀ dx), the fluid rows' entries are ~10⁴ larger, so
+    /// even the warm start (last step's responses) is 10²–10⁴ ‖b‖ off in that norm while its field is
+    /// close. Greenhow & Lin at dx 5 mm: 1e-1 against 1e-3 moved the added mass by ≤ 4e-6 of itself and
+    /// the penetration by 1.4e-8 m, with 16.8 instead of 20.7 PPE iterations per step; 3e-1 moved the
+    /// added mass by 3.5 % in a step (docs/benchmarks.md). Where a separation decision falls the other
+    /// way, the difference grows from there like any other: 8.2e-5 m by 0.13 s at dx 7.5 mm and Courant
+    /// 0.1. The estimate a prescribed body reports (the FMU's `added_mass` output) is solved to
+    /// `ppe_tolerance`.
     pub response_tolerance: f64,
     /// α of a numerical viscosity ν_a = α h c₀ between fluid particles, c₀ = √(g H₀) the gravity-wave speed
     /// of the initial water, added to ν in the Morris term (not against walls or the body, whose friction
