@@ -9,11 +9,11 @@
 //! Wall time on shared machines is noisy: compare versions of a kernel by instruction counts
 //! (`valgrind --tool=callgrind`), see docs/benchmarks.md.
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use plunge::fixtures::entry_sample::entry_sample;
 use plunge::solver::bicgstab;
 use plunge::solver::neighbour_search::{build_neighbour_lists, CellGrid};
 use plunge::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
 use plunge::step::pressure::assembly::assemble;
-use plunge::step::pressure::entry_sample::entry_sample;
 use plunge::step::pressure::solve::multigrid_settings;
 use std::hint::black_box;
 

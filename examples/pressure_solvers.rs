@@ -6,10 +6,10 @@
 //!
 //! Prints one Markdown table (docs/benchmarks.md, "Pressure solve against resolution"). With
 //! `PLUNGE_DUMP_SYSTEM=DIR` it also writes each system to DIR (Matrix Market and the right-hand side).
+use plunge::fixtures::entry_sample::entry_sample;
 use plunge::solver::bicgstab;
 use plunge::solver::multigrid::MultigridSettings;
 use plunge::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
-use plunge::step::pressure::entry_sample::entry_sample;
 use plunge::step::pressure::solve::multigrid_settings;
 use std::time::Instant;
 
@@ -109,11 +109,7 @@ fn compare_at(dx: f64, threads: usize, cell: f64, sweeps: usize) {
 
 /// Writes the matrix (Matrix Market, coordinate real general, 1-based) and the right-hand side (one value
 /// per line) for solvers outside this crate (peers/amg_crates/).
-fn dump(
-    sample: &plunge::step::pressure::entry_sample::EntrySample,
-    folder: &std::path::Path,
-    dx: f64,
-) {
+fn dump(sample: &plunge::fixtures::entry_sample::EntrySample, folder: &std::path::Path, dx: f64) {
     use std::fmt::Write as _;
     let m = &sample.system.matrix;
     let mut text = String::from("%%MatrixMarket matrix coordinate real general\n");

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Lists the Rust functions longer than a limit (default 120 lines) in the core, the CLI and the FMU crate.
+"""Lists the Rust functions longer than a limit (default 120 lines) in the core, the CLI and the FMU crate,
+and the core's files longer than a file limit (default 500 lines).
 
 A function is counted from its `fn` line to the line of its closing brace (braces matched, strings and
-comments skipped well enough for this code base). Exit status 1 when any function is longer than the limit,
-so CI can run it: `scripts/function_lengths.py [--limit N] [--all]`.
+comments skipped well enough for this code base). A file is counted in lines, its `#[cfg(test)]` module
+included. Exit status 1 when any function or core file is longer than its limit, so CI can run it
+(scripts/test-all.sh does): `scripts/function_lengths.py [--limit N] [--file-limit N] [--all]`. It closes
+with the longest core file and the longest function.
 """
 import argparse
 import pathlib
@@ -50,6 +53,7 @@ def functions(path: pathlib.Path):
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--limit", type=int, default=120)
+    parser.add_argument("--file-limit", type=int, default=500, help="longest core file (src/)")
     parser.add_argument("--all", action="store_true", help="list every function over 60 lines")
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parent.parent
@@ -59,13 +63,29 @@ def main() -> int:
             for name, line, length in functions(path):
                 if length > (60 if args.all else args.limit):
                     long.append((length, f"{path.relative_to(root)}:{line}", name))
+    longest_fn = max(
+        ((length, f"{path.relative_to(root)}:{line}", name)
+         for sub in ROOTS for path in sorted((root / sub).rglob("*.rs"))
+         for name, line, length in functions(path)),
+        default=(0, "-", "-"))
     for length, where, name in sorted(long, reverse=True):
         print(f"{length:5d}  {where}  {name}")
+    files = sorted(((len(path.read_text().splitlines()), str(path.relative_to(root)))
+                    for path in (root / "src").rglob("*.rs")), reverse=True)
+    long_files = [f for f in files if f[0] > args.file_limit]
+    for length, where in long_files:
+        print(f"{length:5d}  {where}  (file)")
+    print(f"longest core file: {files[0][1]} ({files[0][0]} lines); longest function: "
+          f"{longest_fn[2]} at {longest_fn[1]} ({longest_fn[0]} lines)")
+    status = 0
     over = [f for f in long if f[0] > args.limit]
     if over:
         print(f"{len(over)} function(s) longer than {args.limit} lines", file=sys.stderr)
-        return 1
-    return 0
+        status = 1
+    if long_files:
+        print(f"{len(long_files)} core file(s) longer than {args.file_limit} lines", file=sys.stderr)
+        status = 1
+    return status
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@
 
 pub mod boundary;
 pub mod error;
+pub mod fixtures;
 pub mod kernel;
 pub mod observables;
 pub mod particles;

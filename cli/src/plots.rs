@@ -54,7 +54,14 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draws `series` against a shared x axis into a 900 × 540 PNG.
+/// The share of the plotting area's height the legend of `count` series takes at the top (its rows of
+/// about 20 px and its frame, in a plotting area of about 430 px).
+fn legend_share(count: usize) -> f64 {
+    ((20 * count + 24) as f64 / 430.0).min(0.5)
+}
+
+/// Draws `series` against a shared x axis into a 900 × 540 PNG, the legend (with more than one series)
+/// in a band above the highest point.
 pub fn line_plot(
     path: &Path,
     title: &str,
@@ -67,7 +74,13 @@ pub fn line_plot(
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let all = || series.iter().flat_map(|s| s.points.iter());
     let (x0, x1) = range(all().map(|p| p.0));
-    let (y0, y1) = range(all().map(|p| p.1));
+    let (y0, mut y1) = range(all().map(|p| p.1));
+    let legend = labels && series.len() > 1;
+    if legend {
+        // Headroom above the highest point for the legend, so that it covers no curve.
+        let share = legend_share(series.len());
+        y1 += (y1 - y0) * share / (1.0 - share);
+    }
     let mut builder = ChartBuilder::on(&root);
     builder.margin(12);
     if labels {
@@ -111,9 +124,10 @@ pub fn line_plot(
             });
         }
     }
-    if labels && series.len() > 1 {
+    if legend {
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 15))

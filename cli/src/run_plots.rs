@@ -31,14 +31,23 @@ fn column_against_time(series: &TimeSeries, name: &str, shift: f64) -> Vec<(f64,
 /// wall_loads.png, runup.png, kinetic_energy.png and, with `probes.surge_front`, surge_front.png.
 fn draw_basin_plots(series: &TimeSeries, out: &Path) -> Result<(), String> {
     let pairs = |name: &str| column_against_time(series, name, 0.0);
+    // The wall loads from the first computed pressure on: the row at t = 0 is the state before any
+    // step, whose pressure no solve has set yet (0 N/m, not a load of the water).
+    let computed = |name: &str| {
+        let mut points = pairs(name);
+        if points.len() > 1 && points[0].0 == 0.0 {
+            points.remove(0);
+        }
+        points
+    };
     line_plot(
         &out.join("wall_loads.png"),
         "Pressure load on the walls",
         "t [s]",
         "force [N/m]",
         &[
-            Series::line("left wall", pairs("wall_left_force")),
-            Series::line("right wall", pairs("wall_right_force")),
+            Series::line("left wall", computed("wall_left_force")),
+            Series::line("right wall", computed("wall_right_force")),
         ],
     )?;
     line_plot(

@@ -305,18 +305,35 @@ def plot_sweep(table, path: Path) -> bool:
               ("max_runup", "max run-up [m above floor]")]
     if penetration:
         panels.append((penetration[-1], f"{penetration[-1].replace('_', ' at ')} after contact [m]"))
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.6))
     groups = [k for k in ("scheme", "drop_height", "dx") if k in table.columns]
+    handles = []
     for ax, (column, label) in zip(axes.flat, panels):
-        for key, group in table.groupby(groups, sort=True):
-            group = group.sort_values("density")
-            ax.plot(group["density"], group[column], "o-", label=", ".join(f"{g} {v}" for g, v in zip(groups, key)))
         ax.set_xlabel("body density [kg/m³]")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes.flat[0].legend(fontsize=7)
+        values = table[column].to_numpy(dtype=float)
+        missing = int(np.count_nonzero(~np.isfinite(values)))
+        if missing == len(values):
+            # The quantity lies past t_end (or the run stopped before it) in every case.
+            ax.text(0.5, 0.5, f"not reached in any case\n(it lies past t_end: {label})", ha="center",
+                    va="center", transform=ax.transAxes, fontsize=10, color="0.3", wrap=True)
+            ax.set_yticks([])
+            continue
+        for key, group in table.groupby(groups, sort=True):
+            group = group.sort_values("density")
+            line, = ax.plot(group["density"], group[column], "o-",
+                            label=", ".join(f"{g} {v}" for g, v in zip(groups, key)))
+            if ax is axes.flat[0]:
+                handles.append(line)
+        if missing:
+            ax.set_title(f"not reached in {missing} of {len(values)} cases", fontsize=8, color="0.3")
+    # One legend for all panels, below them, so that it covers no curve.
+    if handles:
+        fig.legend(handles=handles, loc="lower center", ncol=min(4, len(handles)), fontsize=7, frameon=False)
     fig.suptitle(f"plunge sweep: {len(table)} cases", fontsize=10)
-    fig.tight_layout()
+    rows = (len(handles) + 3) // 4
+    fig.tight_layout(rect=(0, 0.03 + 0.025 * rows, 1, 1))
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return True

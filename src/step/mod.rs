@@ -14,7 +14,7 @@
 //! | 8. shifting | [`shifting`] | xⁿ⁺¹, uⁿ⁺¹ | δr (Lind et al. 2012) |
 //! | 9. safety | [`safety`] | xⁿ⁺¹ | particles put back inside the walls and outside the body |
 //!
-//! `Simulation::step` in `simulation.rs` strings them together. A pass a scene does not need (no body,
+//! `Simulation::step_in_pool` in `simulation/step_sequence.rs` strings them together. A pass a scene does not need (no body,
 //! ν = 0 and no numerical viscosity, no repulsion, no shifting) is not run; [`PassTimings`] records what
 //! each pass cost.
 
