@@ -58,8 +58,8 @@ fn main() {
         let mut g = Vector2::zeros();
         let mut gs = Vector2::zeros();
         for nb in lists.of(i) {
-            g += nb.r_ij * (nb.dw_gradient * v);
-            gs += nb.r_ij * (nb.dw * v);
+            g += nb.r_ij() * (nb.dw_gradient() * v);
+            gs += nb.r_ij() * (nb.dw() * v);
         }
         let x = p.position[i];
         let to_body = ((x - c).norm() - r) / dx;

@@ -26,7 +26,9 @@ pub mod worker_pool;
 pub use error::{SceneError, SimulationError};
 pub use observables::{BodyObservables, Observables};
 pub use scene::Scene;
-pub use simulation::{AdvanceReport, BodyLoad, Simulation, SimulationState};
+pub use simulation::{
+    AdvanceReport, BodyLoad, Simulation, SimulationState, StepLimit, StepLimitCounts,
+};
 
 /// The default scene (the reference cylinder drop, density 500), embedded in the library.
 pub const DEFAULT_SCENE: &str = include_str!("../scenes/seed_rho500.toml");

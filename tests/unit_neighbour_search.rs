@@ -37,13 +37,18 @@ fn cell_list_neighbours_match_brute_force() {
             assert_eq!(found, expected, "particle {i}, seed {seed}");
             for n in lists.of(i) {
                 let r = x[i] - x[n.j as usize];
-                assert_eq!(n.r_ij, r);
-                // The build's fused evaluation rounds differently from `value`: relative to W(0).
+                // Stored in single precision.
+                assert!(
+                    (n.r_ij() - r).norm() <= 1e-7 * r.norm(),
+                    "{} against {r}",
+                    n.r_ij()
+                );
+                // The build's fused evaluation, stored in single precision: relative to W(0).
                 let w = kernels.smoothing.value(r.norm());
                 assert!(
-                    (n.w - w).abs() <= 1e-13 * kernels.smoothing.value(0.0),
+                    (n.w() - w).abs() <= 1e-7 * kernels.smoothing.value(0.0),
                     "W {} against {w}",
-                    n.w
+                    n.w()
                 );
             }
         }

@@ -193,19 +193,21 @@ fn corrected_gradient_of_a_linear_pressure_is_exact_everywhere() {
     let zero = vec![Vector2::zeros(); n];
     let corrected = correct_velocities(&ctx, &nl.fluid, &pressure, &zero, &zero);
     for i in 0..n {
-        // Also on the lattice's edges and corners, where the support is cut.
+        // Also on the lattice's edges and corners, where the support is cut. Exact to the rounding of
+        // the neighbour entries' rᵢⱼ, stored in single precision (the pressure differences come from
+        // the particles' f64 positions): 2e-8 here, far below the solve's tolerance of 1e-5.
         let error = (corrected.gradient[i] - gradient).norm() / gradient.norm();
         assert!(
-            error < 1e-10,
+            error < 1e-7,
             "∇p at {:?}: {:?}",
             positions[i],
             corrected.gradient[i]
         );
-        assert!((corrected.velocity[i] + gradient).norm() < 1e-9 * gradient.norm());
+        assert!((corrected.velocity[i] + gradient).norm() < 1e-7 * gradient.norm());
     }
     // maxᵢ |uⁿ⁺¹ − uⁿ| / Δt with uⁿ = 0.
     let expected = gradient.norm() / ctx.dt;
-    assert!((corrected.max_acceleration - expected).abs() < 1e-9 * expected);
+    assert!((corrected.max_acceleration - expected).abs() < 1e-7 * expected);
 }
 
 #[test]

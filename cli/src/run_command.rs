@@ -251,6 +251,7 @@ fn summarise(
             / (state.steps.max(1) as f64 * particles.len() as f64),
         threads: sim.threads(),
         particles_reflected: state.particles_reflected,
+        step_limits: sim.step_limit_counts().clone(),
         error,
         ..Default::default()
     };

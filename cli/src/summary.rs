@@ -19,6 +19,9 @@ pub struct Summary {
     pub ns_per_particle_step: f64,
     pub threads: usize,
     pub particles_reflected: u64,
+    /// Steps whose Δt each limit set (courant_flow, courant_body, courant_wave_speed, acceleration,
+    /// viscosity, body_travel, body_approach, repulsion, dt_max, sync_grid, caller).
+    pub step_limits: plunge::StepLimitCounts,
     /// Why the run stopped early, if it did.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,

@@ -109,6 +109,12 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "damped-Jacobi sweeps of the multigrid before and after each coarse correction",
     ),
     key(
+        "numerics.jacobi_trial_iterations",
+        "",
+        "with the multigrid: Jacobi-preconditioned iterations tried before its set-up (0: none); where the \
+         warm start is nearly the solution they converge and the step pays no set-up, else they are forgotten",
+    ),
+    key(
         "numerics.ilu_blocks",
         "",
         "vertical strips of the basin for the parallel ILU(0) preconditioner (interiors on separate threads, \

@@ -150,6 +150,10 @@ pub struct Numerics {
     pub multigrid_cell: f64,
     /// Damped-Jacobi sweeps of the multigrid before and after each coarse correction (default 1).
     pub multigrid_sweeps: usize,
+    /// With the multigrid: Jacobi-preconditioned iterations tried before its set-up (0: none). Where
+    /// the warm start is nearly the solution they converge and the step pays no set-up, which costs
+    /// as much as a whole solve; a trial that does not converge is forgotten (step/pressure/solve.rs).
+    pub jacobi_trial_iterations: usize,
     /// Number of vertical strips of the basin for the parallel ILU(0) of the pressure solve: the
     /// unknowns within half a kernel support of a cut between strips form its separator, numbered last,
     /// so the strips' interiors are factored and swept on separate threads (solver::block_ilu). It is
@@ -260,6 +264,7 @@ impl Default for Numerics {
             preconditioner: PreconditionerChoice::Multigrid,
             multigrid_cell: 4.0,
             multigrid_sweeps: 1,
+            jacobi_trial_iterations: 3,
             ilu_blocks: 4,
             ppe_max_iterations: 2000,
             density_invariance: 0.02,

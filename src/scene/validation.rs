@@ -170,6 +170,11 @@ fn check_solver_settings(n: &Numerics) -> Result<(), SceneError> {
         format!("must be from 1 to 8, got {}", n.multigrid_sweeps),
     )?;
     require(
+        n.jacobi_trial_iterations <= 100,
+        "numerics.jacobi_trial_iterations",
+        format!("must be from 0 to 100, got {}", n.jacobi_trial_iterations),
+    )?;
+    require(
         n.ppe_max_iterations > 0,
         "numerics.ppe_max_iterations",
         "must be at least 1",

@@ -1,7 +1,7 @@
 //! Advancing on the sync grid: `advance_to` in sub-steps that never cross a multiple of
 //! `numerics.sync_interval`, `advance_by` one free step, both restoring the state on error.
 
-use super::{AdvanceReport, Simulation};
+use super::{AdvanceReport, Simulation, StepLimit};
 use crate::error::SimulationError;
 use crate::sync_grid::SyncGrid;
 
@@ -25,17 +25,22 @@ impl Simulation {
         let t_target = sync.snap(t_target);
         let backup = self.state.clone();
         let mut report = AdvanceReport::default();
+        // Recorded once the advance succeeds (an error forgets its sub-steps).
+        let mut limits = Vec::new();
         let eps = 1e-12 * t_target.abs().max(1.0);
         while self.state.time < t_target - eps {
             let stretch_end = sync.next_after(self.state.time).min(t_target);
             let remaining = stretch_end - self.state.time;
-            let stable = self.stable_dt();
+            let (stable, limit) = self.step_limit();
             // A relative margin, so that a remainder that differs from the stable step by rounding alone
             // is taken in one step rather than two.
             let count = (remaining / (stable * (1.0 + 1e-9))).ceil().max(1.0);
             let lands = count == 1.0;
             let dt = if lands { remaining } else { remaining / count };
             let last = lands && stretch_end == t_target;
+            // A landing step shorter than the stable one is the grid's (or the target's).
+            let shorter = lands && remaining < stable * (1.0 - 1e-9);
+            let limit = if shorter { StepLimit::SyncGrid } else { limit };
             self.estimate_added_mass_now = self.added_mass_estimation && last;
             let result = self.step(dt);
             self.estimate_added_mass_now = false;
@@ -46,11 +51,13 @@ impl Simulation {
             if lands {
                 self.state.time = stretch_end;
             }
+            limits.push(limit);
             report.substeps += 1;
             report.ppe_iterations += self.state.last_ppe_iterations;
             report.impulse += self.state.body_load.total() * dt;
         }
         self.state.time = self.state.time.max(t_target);
+        limits.into_iter().for_each(|l| self.step_limits.record(l));
         Ok(report)
     }
 
@@ -62,10 +69,13 @@ impl Simulation {
                 "cannot take a step of {dt} s"
             )));
         }
+        let (stable, limit) = self.step_limit();
         let backup = self.state.clone();
         let result = self.step(dt);
-        if result.is_err() {
-            self.state = backup;
+        match result {
+            Ok(()) if dt < stable * (1.0 - 1e-9) => self.step_limits.record(StepLimit::Caller),
+            Ok(()) => self.step_limits.record(limit),
+            Err(_) => self.state = backup,
         }
         result
     }

@@ -108,6 +108,7 @@ impl Simulation {
             added_mass_estimation: false,
             estimate_added_mass_now: false,
             timings: PassTimings::default(),
+            step_limits: Default::default(),
         })
     }
 }

@@ -21,6 +21,8 @@ mod initial_layout;
 mod step_sequence;
 mod time_step_limit;
 
+pub use time_step_limit::{StepLimit, StepLimitCounts};
+
 /// Everything that evolves: saving it and restoring it reproduces a run bit for bit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimulationState {
@@ -70,6 +72,7 @@ impl SimulationState {
             body_start: self.particles.body_start,
             responses: [&self.response_x, &self.response_y],
             steps: self.steps,
+            last_iterations: self.last_ppe_iterations,
             separated: &self.separated,
         }
     }
@@ -107,6 +110,8 @@ pub struct Simulation {
     estimate_added_mass_now: bool,
     /// Wall time per pass (a measurement beside the state, never part of it).
     timings: PassTimings,
+    /// Steps taken under each time-step limit (a measurement too).
+    step_limits: StepLimitCounts,
 }
 
 impl Simulation {
@@ -232,6 +237,16 @@ impl Simulation {
     /// Wall time spent in each pass since the simulation was made (or the timings cleared).
     pub fn pass_timings(&self) -> &PassTimings {
         &self.timings
+    }
+
+    /// How many steps each time-step limit set since the simulation was made (or the counts cleared).
+    pub fn step_limit_counts(&self) -> &StepLimitCounts {
+        &self.step_limits
+    }
+
+    /// Forgets the step-limit counts.
+    pub fn clear_step_limit_counts(&mut self) {
+        self.step_limits.clear();
     }
 
     /// Forgets the pass timings measured so far.

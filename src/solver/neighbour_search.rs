@@ -4,19 +4,56 @@ use crate::kernel::{Kernel, KernelPair};
 use nalgebra::Vector2;
 use rayon::prelude::*;
 
-/// One neighbour j of a particle i, with what the sums need precomputed.
+/// One neighbour j of a particle i, with what the sums need precomputed, stored in single precision:
+/// 24 bytes a pair instead of 48. Every pass streams through the lists (about 470 000 pairs at
+/// dx = 5 mm, 11 MB instead of 22 MB a pass); the passes compute in f64 from these values, whose
+/// rounding (6e-8 of each) lies far below the kernel's own discretisation error. A pair's two
+/// directions round to the same magnitudes, so the sums keep their symmetry.
 #[derive(Clone, Copy, Debug)]
 pub struct Neighbour {
     /// Index of the neighbour.
     pub j: u32,
+    r_ij: [f32; 2],
+    w: f32,
+    dw: f32,
+    dw_gradient: f32,
+}
+
+impl Neighbour {
+    /// The entry of neighbour `j` at xᵢ − xⱼ = `r_ij` with the kernels' values there.
+    pub fn new(j: u32, r_ij: Vector2<f64>, w: f64, dw: f64, dw_gradient: f64) -> Self {
+        Self {
+            j,
+            r_ij: [r_ij.x as f32, r_ij.y as f32],
+            w: w as f32,
+            dw: dw as f32,
+            dw_gradient: dw_gradient as f32,
+        }
+    }
+
     /// xᵢ − xⱼ.
-    pub r_ij: Vector2<f64>,
+    #[inline]
+    pub fn r_ij(&self) -> Vector2<f64> {
+        Vector2::new(self.r_ij[0] as f64, self.r_ij[1] as f64)
+    }
+
     /// W(rᵢⱼ) of the smoothing kernel.
-    pub w: f64,
+    #[inline]
+    pub fn w(&self) -> f64 {
+        self.w as f64
+    }
+
     /// W'(r)/r of the smoothing kernel, so ∇ᵢWᵢⱼ = `dw` · rᵢⱼ.
-    pub dw: f64,
+    #[inline]
+    pub fn dw(&self) -> f64 {
+        self.dw as f64
+    }
+
     /// W̃'(r)/r of the pressure-gradient kernel.
-    pub dw_gradient: f64,
+    #[inline]
+    pub fn dw_gradient(&self) -> f64 {
+        self.dw_gradient as f64
+    }
 }
 
 /// Neighbour lists of a set of query particles, in blocks of `QUERY_BLOCK` consecutive queries, each
@@ -184,13 +221,7 @@ pub fn build_neighbour_lists(
                     } else {
                         (kernels.smoothing.value(0.0), 0.0, 0.0)
                     };
-                    entries.push(Neighbour {
-                        j: j as u32,
-                        r_ij,
-                        w,
-                        dw,
-                        dw_gradient,
-                    });
+                    entries.push(Neighbour::new(j as u32, r_ij, w, dw, dw_gradient));
                 });
                 offsets.push(entries.len() as u32);
             }

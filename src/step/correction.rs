@@ -30,7 +30,8 @@ pub fn pressure_gradient(
                 PressureGradient::Symmetric => {
                     let mut g = Vector2::zeros();
                     for nb in list {
-                        g += nb.r_ij * (volume * (p_i + pressure[nb.j as usize]) * nb.dw_gradient);
+                        g += nb.r_ij()
+                            * (volume * (p_i + pressure[nb.j as usize]) * nb.dw_gradient());
                     }
                     g
                 }
@@ -38,9 +39,9 @@ pub fn pressure_gradient(
                     let mut g = Vector2::zeros();
                     let mut b = Matrix2::zeros();
                     for nb in list {
-                        let grad = nb.r_ij * nb.dw_gradient;
+                        let grad = nb.r_ij() * nb.dw_gradient();
                         g += grad * (volume * (pressure[nb.j as usize] - p_i));
-                        b -= grad * nb.r_ij.transpose() * volume;
+                        b -= grad * nb.r_ij().transpose() * volume;
                     }
                     if b.determinant() > 0.1 {
                         b.try_inverse().map(|inv| inv * g).unwrap_or(g)

@@ -17,7 +17,7 @@ pub fn velocity_divergence(
         .map(|i| {
             let mut d = 0.0;
             for nb in neighbours.of(i) {
-                d += volume * nb.dw * (predicted[nb.j as usize] - predicted[i]).dot(&nb.r_ij);
+                d += volume * nb.dw() * (predicted[nb.j as usize] - predicted[i]).dot(&nb.r_ij());
             }
             d
         })

@@ -90,11 +90,11 @@ pub fn detect_free_surface(
             let mut near_body = false;
             let mut sum_w_body = 0.0;
             for nb in neighbours.of(i) {
-                sum_w += nb.w;
-                div_r -= volume * nb.r_ij.norm_squared() * nb.dw;
+                sum_w += nb.w();
+                div_r -= volume * nb.r_ij().norm_squared() * nb.dw();
                 if nb.j as usize >= body_start {
                     near_body = true;
-                    sum_w_body += nb.w;
+                    sum_w_body += nb.w();
                 }
             }
             let rho = match &disc {
@@ -191,7 +191,7 @@ pub fn surface_pressure(
             }
             let mut inward = Vector2::zeros();
             for nb in neighbours.of(i) {
-                inward += nb.r_ij * (nb.dw * volume);
+                inward += nb.r_ij() * (nb.dw() * volume);
             }
             let norm = inward.norm();
             if norm == 0.0 {

@@ -60,11 +60,11 @@ impl Repulsion {
         if !(self.is_on() && (surface_pair || (self.all_pairs && j < self.body_start))) {
             return None;
         }
-        let r = nb.r_ij.norm();
+        let r = nb.r_ij().norm();
         if !(r < self.range && r > 0.0) {
             return None;
         }
-        let e = nb.r_ij / r;
+        let e = nb.r_ij() / r;
         let c = if j < nf {
             self.damping_fluid
         } else {
@@ -141,14 +141,14 @@ pub fn predict_velocities(
                 for nb in neighbours.of(i) {
                     let j = nb.j as usize;
                     if viscous_on {
-                        let r_sq = nb.r_ij.norm_squared();
+                        let r_sq = nb.r_ij().norm_squared();
                         let pair_nu = if j < nf {
                             ctx.fluid_viscosity
                         } else {
                             ctx.viscosity
                         };
                         let f =
-                            2.0 * pair_nu * ctx.volume * r_sq * nb.dw / (r_sq + ctx.eta_squared);
+                            2.0 * pair_nu * ctx.volume * r_sq * nb.dw() / (r_sq + ctx.eta_squared);
                         let term = (velocity[i] - velocity[j]) * f;
                         a += term;
                         if j >= body_start {

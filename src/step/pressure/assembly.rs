@@ -259,7 +259,7 @@ fn fluid_row_with(
     for nb in inputs.fluid_neighbours.of(p) {
         let a = laplacian_weight(inputs, nb);
         diag += a;
-        linear_bias += nb.r_ij * a;
+        linear_bias += nb.r_ij() * a;
         let j = nb.j as usize;
         let col = unknown_of(j);
         if col != NOT_AN_UNKNOWN {
@@ -308,8 +308,8 @@ fn laplacian_weight(
     inputs: &PoissonInputs,
     nb: &crate::solver::neighbour_search::Neighbour,
 ) -> f64 {
-    let r_sq = nb.r_ij.norm_squared();
-    -2.0 * inputs.volume * r_sq * nb.dw / (r_sq + inputs.eta_squared)
+    let r_sq = nb.r_ij().norm_squared();
+    -2.0 * inputs.volume * r_sq * nb.dw() / (r_sq + inputs.eta_squared)
 }
 
 /// The entries of boundary row `p` (given to `entry`), its unit diagonal, the known part of its
@@ -321,7 +321,7 @@ fn boundary_row(
     mut entry: impl FnMut(u32, f64),
 ) -> (f64, f64, Vector2<f64>) {
     let list = inputs.boundary_neighbours.of(p - inputs.fluid_count);
-    let total: f64 = list.iter().map(|nb| nb.w).sum();
+    let total: f64 = list.iter().map(|nb| nb.w()).sum();
     let mut lever = Vector2::zeros();
     let mut known_boundary = 0.0;
     // Where the water has left the body (every fluid neighbour given, p = 0 where it separated), the
@@ -335,13 +335,13 @@ fn boundary_row(
     if exposed && total > 0.0 {
         let known = list
             .iter()
-            .map(|nb| nb.w * inputs.dirichlet_pressure[nb.j as usize]);
+            .map(|nb| nb.w() * inputs.dirichlet_pressure[nb.j as usize]);
         return (1.0, known.sum::<f64>() / total, Vector2::zeros());
     }
     if total > 0.0 {
         for nb in list {
-            let weight = nb.w / total;
-            lever += nb.r_ij * weight;
+            let weight = nb.w() / total;
+            lever += nb.r_ij() * weight;
             let col = unknown_of[nb.j as usize];
             if col != NOT_AN_UNKNOWN && weight != 0.0 {
                 entry(col, -weight);

@@ -109,7 +109,7 @@ impl PairwiseBodyForce {
         for i in 0..fluid_count {
             for nb in neighbours.of(i) {
                 if nb.j as usize >= body_start {
-                    let weight = nb.r_ij * (nb.dw_gradient * volume * volume);
+                    let weight = nb.r_ij() * (nb.dw_gradient() * volume * volume);
                     pairs.push((i as u32, nb.j, weight));
                 }
             }

@@ -178,6 +178,7 @@ fn solve_with_given(
             ctx.kernels.search_radius(),
             numerics,
             ctx.time,
+            previous.last_iterations,
         );
         let iterations = solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)?;
         Ok::<_, SimulationError>((solver, solution, iterations))

@@ -23,6 +23,9 @@ pub struct PreviousStep<'a> {
     pub responses: [&'a [f64]; 2],
     /// Steps taken so far (a free body re-solves its responses every `added_mass_refresh` of them).
     pub steps: u64,
+    /// Pressure-solver iterations of the last step, all its solves (the Jacobi trial is tried when
+    /// they were few: [`super::solve::PressureSolver::new`]).
+    pub last_iterations: u64,
     /// Fluid particles that separated from the body in the last step (empty: none, or not recorded).
     pub separated: &'a [bool],
 }

@@ -202,7 +202,7 @@ pub fn dry_body_particles(
             !boundary_lists
                 .of(w - ring.fluid_count)
                 .iter()
-                .any(|nb| (to_surface + nb.r_ij).norm() <= distance)
+                .any(|nb| (to_surface + nb.r_ij()).norm() <= distance)
         })
         .collect()
 }

@@ -8,6 +8,7 @@ use crate::solver::block_ilu;
 use crate::solver::multigrid::MultigridSettings;
 use crate::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
 use nalgebra::Vector2;
+use std::sync::OnceLock;
 
 /// Growth of the multigrid's aggregation cells from one level to the next: ×3 in side, about ×9 fewer
 /// unknowns per level.
@@ -25,18 +26,31 @@ pub fn multigrid_settings(numerics: &Numerics) -> MultigridSettings {
     }
 }
 
-/// The system's matrix with its preconditioner, built once a step and used for every right-hand side
-/// of it (the main solve and a body's two acceleration responses).
+/// The system's matrix with its preconditioner, built at most once a step and used for every
+/// right-hand side of it (the main solve and a body's two acceleration responses).
 pub struct PressureSolver<'a> {
     system: &'a PressureSystem,
-    preconditioner: Preconditioner,
+    choice: PreconditionerChoice,
+    /// What the preconditioner is built from (the strip classes for ILU(0), the positions for the
+    /// multigrid).
+    class_of_row: Vec<u32>,
+    points: Vec<Vector2<f64>>,
+    strips: usize,
+    multigrid: MultigridSettings,
+    /// Built on the first solve that needs it.
+    preconditioner: OnceLock<Preconditioner>,
+    /// z = D⁻¹ r, for the trial before the multigrid's set-up, and its iterations.
+    jacobi: Option<Preconditioner>,
+    trial_iterations: usize,
     max_iterations: usize,
     /// Start of the step, for the error message.
     time: f64,
 }
 
 impl<'a> PressureSolver<'a> {
-    /// Builds the preconditioner. ILU(0) is factored in `numerics.ilu_blocks` vertical strips: the
+    /// Prepares the preconditioner (built on the first solve that needs it; with the multigrid, a
+    /// Jacobi trial first when `last_iterations`, the last step's, were at most
+    /// `numerics.jacobi_trial_iterations`). ILU(0) is factored in `numerics.ilu_blocks` vertical strips: the
     /// unknowns within half a kernel support of a cut between strips are that cut's separator
     /// (`solver::block_ilu`), so the strips' interiors are factored and swept in parallel, and the result
     /// is the same for any thread count.
@@ -47,6 +61,7 @@ impl<'a> PressureSolver<'a> {
         search_radius: f64,
         numerics: &Numerics,
         time: f64,
+        last_iterations: u64,
     ) -> Self {
         // Each preconditioner gets only what it reads: the strip classes for ILU(0), the positions for
         // the multigrid.
@@ -77,40 +92,87 @@ impl<'a> PressureSolver<'a> {
             } else {
                 Vec::new()
             };
-        let layout = PreconditionerLayout {
-            class_of_row: &class_of_row,
-            strips,
-            points: &points,
-            multigrid: multigrid_settings(numerics),
-        };
-        let preconditioner =
-            Preconditioner::build(numerics.preconditioner, &system.matrix, &layout);
+        // The trial pays where the last step's solves were nearly converged from their warm start (a
+        // step of still water takes one multigrid iteration); where they were not (an entry: 15–20
+        // iterations in three or four solves) it would be forgotten every time.
+        let trial_iterations = numerics.jacobi_trial_iterations;
+        let trial = numerics.preconditioner == PreconditionerChoice::Multigrid
+            && trial_iterations > 0
+            && last_iterations <= trial_iterations as u64;
+        let jacobi =
+            trial.then(|| Preconditioner::new(PreconditionerChoice::Jacobi, &system.matrix));
         Self {
             system,
-            preconditioner,
+            choice: numerics.preconditioner,
+            class_of_row,
+            points,
+            strips,
+            multigrid: multigrid_settings(numerics),
+            preconditioner: OnceLock::new(),
+            jacobi,
+            trial_iterations,
             max_iterations: numerics.ppe_max_iterations,
             time,
         }
     }
 
+    /// The preconditioner of the scene's choice, built on first use.
+    fn preconditioner(&self) -> &Preconditioner {
+        self.preconditioner.get_or_init(|| {
+            let layout = PreconditionerLayout {
+                class_of_row: &self.class_of_row,
+                strips: self.strips,
+                points: &self.points,
+                multigrid: self.multigrid,
+            };
+            Preconditioner::build(self.choice, &self.system.matrix, &layout)
+        })
+    }
+
     /// Solves A x = `rhs` to the relative residual `tolerance`, warm-started from `x`; returns the
     /// iterations. A solve that does not converge stops the step with its figures.
+    ///
+    /// With the multigrid, a trial of `numerics.jacobi_trial_iterations` Jacobi-preconditioned iterations
+    /// comes first: where the warm start is nearly the solution (still water, a body's responses to
+    /// its acceleration one step on) it converges and the step pays no multigrid set-up, which costs
+    /// as much as a whole solve (G&L at dx 5 mm: 11.5 ms against 10.4 ms for 6 iterations). A trial that
+    /// does not converge is forgotten: the multigrid's solve starts from the warm start, as without it.
     pub fn solve(
         &self,
         rhs: &[f64],
         x: &mut [f64],
         tolerance: f64,
     ) -> Result<u64, SimulationError> {
+        let mut trial_iterations = 0;
+        if let Some(jacobi) = &self.jacobi {
+            let mut trial = x.to_vec();
+            let matrix = &self.system.matrix;
+            let report = bicgstab::solve(
+                matrix,
+                jacobi,
+                rhs,
+                &mut trial,
+                tolerance,
+                self.trial_iterations,
+            );
+            if report.converged {
+                x.copy_from_slice(&trial);
+                return Ok(report.iterations as u64);
+            }
+            trial_iterations = report.iterations as u64;
+        }
         let report = bicgstab::solve(
             &self.system.matrix,
-            &self.preconditioner,
+            self.preconditioner(),
             rhs,
             x,
             tolerance,
             self.max_iterations,
         );
+
         if report.converged {
-            Ok(report.iterations as u64)
+            // Every iteration is counted, the forgotten trial's too: they are the solve's cost.
+            Ok(trial_iterations + report.iterations as u64)
         } else {
             Err(SimulationError::PressureNotConverged {
                 time: self.time,
