@@ -264,7 +264,7 @@ impl Default for Numerics {
             preconditioner: PreconditionerChoice::Multigrid,
             multigrid_cell: 4.0,
             multigrid_sweeps: 1,
-            jacobi_trial_iterations: 3,
+            jacobi_trial_iterations: 6,
             ilu_blocks: 4,
             ppe_max_iterations: 2000,
             density_invariance: 0.02,
