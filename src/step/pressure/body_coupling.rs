@@ -222,6 +222,9 @@ impl<'a> BodyCoupling<'a> {
     ) -> Result<Responses, SimulationError> {
         let (ctx, inputs) = (self.ctx, self.inputs);
         let body_start = inputs.previous.body_start;
+        // The responses try the Jacobi trial only where the main solve did without the multigrid
+        // (decided here, before they run side by side: the same for either order of their builds).
+        let trial = !self.solver.has_preconditioner();
         // The response to a unit acceleration along `axis`, warm-started, and its solve's iterations.
         let response = |axis: usize| -> Result<(Vec<f64>, Vector2<f64>, u64), SimulationError> {
             let mut unit = Vector2::zeros();
@@ -251,7 +254,7 @@ impl<'a> BodyCoupling<'a> {
                 let rhs = self
                     .system
                     .right_hand_side(nf, ctx.rest_density, false, gma);
-                iterations = self.solver.solve(&rhs, &mut x, tolerance)?;
+                iterations = self.solver.solve_with(&rhs, &mut x, tolerance, trial)?;
             }
             let force = self.force(&x, false, &gma);
             Ok((x, force, iterations))

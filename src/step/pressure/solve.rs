@@ -116,17 +116,25 @@ impl<'a> PressureSolver<'a> {
         }
     }
 
-    /// The preconditioner of the scene's choice, built on first use.
+    /// The preconditioner of the scene's choice, built on first use. Two solves may need it at once
+    /// (the body's two responses run side by side): each builds it if it is not there yet and the
+    /// first stored is kept. Both builds are the same bits, and neither waits on the other, so a
+    /// thread of the pool that runs the other solve while it builds (rayon lets a waiting thread take
+    /// queued work) cannot re-enter a build in progress.
     fn preconditioner(&self) -> &Preconditioner {
-        self.preconditioner.get_or_init(|| {
-            let layout = PreconditionerLayout {
-                class_of_row: &self.class_of_row,
-                strips: self.strips,
-                points: &self.points,
-                multigrid: self.multigrid,
-            };
-            Preconditioner::build(self.choice, &self.system.matrix, &layout)
-        })
+        if let Some(built) = self.preconditioner.get() {
+            return built;
+        }
+        let layout = PreconditionerLayout {
+            class_of_row: &self.class_of_row,
+            strips: self.strips,
+            points: &self.points,
+            multigrid: self.multigrid,
+        };
+        let built = Preconditioner::build(self.choice, &self.system.matrix, &layout);
+        // Another solve may have stored its identical copy meanwhile: then this one is dropped.
+        let _ = self.preconditioner.set(built);
+        self.preconditioner.get().expect("stored above")
     }
 
     /// Solves A x = `rhs` to the relative residual `tolerance`, warm-started from `x`; returns the
@@ -143,8 +151,26 @@ impl<'a> PressureSolver<'a> {
         x: &mut [f64],
         tolerance: f64,
     ) -> Result<u64, SimulationError> {
+        self.solve_with(rhs, x, tolerance, true)
+    }
+
+    /// Whether the preconditioner has been built (by an earlier solve of this system).
+    pub fn has_preconditioner(&self) -> bool {
+        self.preconditioner.get().is_some()
+    }
+
+    /// [`Self::solve`], with the Jacobi trial only if `trial` (and the scene's settings allow it). A
+    /// caller decides `trial` before solves that run side by side, so that no solve's arithmetic
+    /// depends on which of them built the preconditioner first.
+    pub fn solve_with(
+        &self,
+        rhs: &[f64],
+        x: &mut [f64],
+        tolerance: f64,
+        trial: bool,
+    ) -> Result<u64, SimulationError> {
         let mut trial_iterations = 0;
-        if let Some(jacobi) = &self.jacobi {
+        if let Some(jacobi) = self.jacobi.as_ref().filter(|_| trial) {
             let mut trial = x.to_vec();
             let matrix = &self.system.matrix;
             let report = bicgstab::solve(
