@@ -1,13 +1,17 @@
 //! `plunge`: runs a scene standalone (time series, plots, particle snapshots) and packages the FMU.
 
 mod animation;
+mod converge_command;
+mod converge_report;
 mod fmu_package;
 mod fonts;
+mod grid_convergence;
 mod particle_picture;
 mod plots;
 mod reference_data;
 mod reference_metrics;
 mod run_command;
+mod run_folder;
 mod run_loop;
 mod run_plots;
 mod summary;
@@ -33,6 +37,9 @@ struct Cli {
 enum Command {
     /// Run a scene and write timeseries.csv, summary.json, plots and snapshots.
     Run(run_command::RunArgs),
+    /// Run a scene at several spacings and estimate the discretisation error of what it reports
+    /// (Celik et al. 2008): convergence.json, convergence.md and plots.
+    Converge(converge_command::ConvergeArgs),
     /// Package the FMI 2.0 Co-Simulation FMU (after `cargo build --release`).
     Fmu {
         /// Where to write the .fmu (default: target/fmu/plunge.fmu).
@@ -56,6 +63,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => run_command::run(args),
+        Command::Converge(args) => converge_command::run(args),
         Command::Fmu { out } => {
             let root = workspace_root();
             let out = out.unwrap_or_else(|| fmu_package::default_fmu_path(&root));

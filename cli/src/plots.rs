@@ -69,6 +69,40 @@ pub fn line_plot(
     y_label: &str,
     series: &[Series],
 ) -> Result<(), String> {
+    plot(path, title, x_label, y_label, series, &[])
+}
+
+/// As `line_plot` for two lines, with the band between them shaded (the second interpolated at the
+/// first's abscissae): how far apart two runs are, at a glance.
+pub fn band_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    lines: &[Series; 2],
+) -> Result<(), String> {
+    let [a, b] = lines;
+    let (bx, by): (Vec<f64>, Vec<f64>) = b.points.iter().copied().unzip();
+    let band: Vec<(f64, f64, f64)> = a
+        .points
+        .iter()
+        .filter_map(|&(x, y)| {
+            let other = crate::reference_data::interpolate(&bx, &by, x)?;
+            Some((x, y.min(other), y.max(other)))
+        })
+        .collect();
+    plot(path, title, x_label, y_label, lines, &band)
+}
+
+/// The plot of `line_plot`, with `band` (x, low, high) shaded under the lines when not empty.
+fn plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    band: &[(f64, f64, f64)],
+) -> Result<(), String> {
     let labels = crate::fonts::labels_available();
     let root = BitMapBackend::new(path, (900, 540)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
@@ -104,6 +138,19 @@ pub fn line_plot(
         mesh.disable_x_axis().disable_y_axis();
     }
     mesh.draw().map_err(|e| e.to_string())?;
+    if band.len() > 1 {
+        let outline: Vec<(f64, f64)> = band
+            .iter()
+            .map(|&(x, lo, _)| (x, lo))
+            .chain(band.iter().rev().map(|&(x, _, hi)| (x, hi)))
+            .collect();
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                outline,
+                RGBColor(120, 120, 120).mix(0.35).filled(),
+            )))
+            .map_err(|e| e.to_string())?;
+    }
     for (k, s) in series.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
         let drawn = if s.markers {

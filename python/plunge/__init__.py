@@ -6,12 +6,15 @@ The package carries the FMU (`fmu_path()`) and couples it with a rigid cylinder:
 - `RigidBody`: the cylinder the master integrates;
 - `ExplicitCoupling`, `AddedMassCoupling`, `ImplicitCoupling`: the coupling schemes, one `step()` each;
 - `drop(...)`: a free fall into the basin; `forced_motion(...)`: a prescribed trajectory;
-- `sweep(cases)`: a table of drops as Dask tasks (`grid(...)` builds the cases).
+- `sweep(cases)`: a table of drops as Dask tasks (`grid(...)` builds the cases);
+- `converge(scene, dx)`: a scene at several spacings and the discretisation error of what it reports
+  (`plunge converge`, the command-line program).
 
 `python -m plunge drop --density 500 --dx 0.01` runs a drop from the command line, `python -m plunge
 sweep ...` a sweep (`python -m plunge --help`).
 """
 
+from .converge import ConvergeError, converge
 from .coupling import (
     SCHEMES,
     WATER_DENSITY,
@@ -38,7 +41,8 @@ from .tables import pyplot, read_csv, write_csv
 __version__ = "0.1.0"
 
 __all__ = [
-    "SCHEMES", "WATER_DENSITY", "GRAVITY", "AddedMassCoupling", "BodyContact", "CouplingResult", "CouplingScheme",
+    "SCHEMES", "WATER_DENSITY", "GRAVITY", "AddedMassCoupling", "BodyContact", "ConvergeError", "CouplingResult",
+    "CouplingScheme", "converge",
     "ExplicitCoupling", "FMUError", "FreeFallCase", "Fluid", "ForcedMotionResult", "ImplicitCoupling", "RigidBody",
     "SavedState", "StepResult", "SweepError", "case_id", "compare_penetration", "contact_time", "drop", "drop_case",
     "energy_drift", "energy_reference", "fmu_path", "forced_motion", "grid", "make_scheme", "monolithic_run",
