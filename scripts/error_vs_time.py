@@ -1,0 +1,384 @@
+#!/usr/bin/env python3
+"""Error against run time, each error measured against what its case converges to: writes the section
+"Error against run time" of docs/benchmarks.md and docs/images/error_vs_time_<case>.png.
+
+    .venv/bin/python scripts/error_vs_time.py [--threads 2] [--fresh] [--plunge PATH]
+        [--dualsphysics out/dualsphysics] [--only CASE,...]
+
+Cases (every error computed from the runs' own outputs):
+- greenhow_lin: the Greenhow & Lin entry (scenes/greenhow_lin_rho500.toml) at dx 10 / 5 / 2.5 mm and Courant
+  0.2 and 0.1; RMS of the penetration from the boundary-element curve (Sun & Faltinsen 2006) up to 0.12 s, and
+  from the experiment as a second column (the converged solution lies 7.6 mm from it: no target). Beside
+  them, DualSPHysics on the same case (peers/dualsphysics) from the folders under --dualsphysics
+  (dp<mm>/result/summary.json with `wall_time_s` and `rms_bem_m`), when they are there.
+- still_tank: 1 s of still water at spacings that divide the basin (20, 10, 5, 4, 2.5 mm); the relative L2
+  error of p against ρg(d − y).
+- buoyancy: the fixed cylinder 0.15 m deep (scenes/buoyancy.toml, 0.5 s) at dx 10 / 5 / 2.5 mm; the vertical
+  load's relative error against ρgπr².
+- reference_drop: scenes/seed_rho500.toml to 1.5 s at dx 20 / 10 / 5 mm; the peak right-wall load and the
+  peak run-up on the right wall against the series' own extrapolation by `plunge converge` (Celik et al.
+  2008; a series that is not monotone has no extrapolation, and the chart then says so).
+The driven cylinder's Ca against potential flow is docs/validation.md's (scripts/convergence.py), not rerun.
+
+Runs go to out/error_vs_time/<name>/, one at a time with --threads solver threads (default 2), each timed
+here (wall clock of the process, peak resident memory) and reused while record.json names the same binary.
+"""
+
+import argparse
+import csv
+import hashlib
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from report_sections import replace_section  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "out" / "error_vs_time"
+REPORT = ROOT / "docs" / "benchmarks.md"
+TITLE = "## Error against run time"
+BEM = ROOT / "data" / "sun_faltinsen_2006_bem_rho500_penetration.csv"
+EXPERIMENT = ROOT / "data" / "greenhow_lin_1983_rho500_penetration.csv"
+
+GL_SCENE = "scenes/greenhow_lin_rho500.toml"
+CASES = {
+    "greenhow_lin": [(f"greenhow_lin_dx{dx:g}_cfl{cfl:g}", GL_SCENE, dx, [f"numerics.cfl={cfl}", "run.picture_times=[]"])
+                     for cfl in (0.2, 0.1) for dx in (10, 5, 2.5)],
+    "still_tank": [(f"still_tank_dx{dx:g}", "scenes/still_tank.toml", dx, []) for dx in (20, 10, 5, 4, 2.5)],
+    "buoyancy": [(f"buoyancy_dx{dx:g}", "scenes/buoyancy.toml", dx, ["run.t_end=0.5", "run.output_interval=0.01"])
+                 for dx in (10, 5, 2.5)],
+    "reference_drop": [(f"reference_drop_dx{dx:g}", "scenes/seed_rho500.toml", dx, ["run.t_end=1.5", "run.picture_times=[]"])
+                       for dx in (20, 10, 5)],
+}
+
+
+def digest(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+
+
+def run(plunge, binary, name, scene, dx_mm, sets, threads, fresh):
+    """Runs one case into OUT/name (or reuses it); returns its record (wall time, memory, summary)."""
+    folder = OUT / name
+    if folder.is_symlink():
+        folder.unlink()  # an adopted run's link: this run writes its own folder
+    record_path = folder / "record.json"
+    if record_path.is_file() and not fresh:
+        record = json.loads(record_path.read_text())
+        if record.get("binary") == binary:
+            return record
+    sets = [f"numerics.dx={dx_mm / 1000!r}", f"numerics.threads={threads}"] + sets
+    command = [str(plunge), "run", scene, "--out", str(folder), "--no-plots", "--no-snapshots"]
+    command += [a for s in sets for a in ("--set", s)]
+    folder.mkdir(parents=True, exist_ok=True)
+    print("running", name, flush=True)
+    started = time.perf_counter()
+    with open(folder / "log.txt", "w") as log:
+        proc = subprocess.Popen(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+        _, status, usage = os.wait4(proc.pid, 0)
+    record = {"name": name, "dx_mm": dx_mm, "binary": binary, "exit": os.waitstatus_to_exitcode(status),
+              "wall_s": time.perf_counter() - started, "peak_mb": usage.ru_maxrss / 1024.0, "threads": threads,
+              "command": "plunge run " + scene + "".join(f" --set '{s}'" for s in sets if "threads" not in s),
+              "summary": json.loads((folder / "summary.json").read_text())}
+    record_path.write_text(json.dumps(record, indent=1) + "\n")
+    return record
+
+
+def elsewhere(name):
+    """The folder of an equivalent run that scripts/validation-runs.sh or scripts/convergence.py made (the
+    same scene and settings), which this script adopts instead of running it again."""
+    case, _, rest = name.rpartition("_dx")
+    if case == "greenhow_lin":
+        dx, cfl = rest.split("_cfl")
+        if cfl == "0.2" and dx == "2.5":
+            return ROOT / "out" / "validation" / "greenhow_lin_dx2.5"
+        return ROOT / "out" / "convergence" / f"gl_dx{dx}_cfl{cfl}"
+    if case in ("still_tank", "buoyancy"):
+        return ROOT / "out" / "validation" / name
+    if case == "reference_drop":
+        return ROOT / "out" / "validation" / f"seed_rho500_dx{rest}"
+    return None
+
+
+def adopt(name, folder, binary):
+    """A record for a run another script made: its own summary's solver wall time, no memory figure."""
+    summary = json.loads((folder / "summary.json").read_text())
+    target = OUT / name
+    if target.is_symlink() or target.exists():
+        if target.is_symlink():
+            target.unlink()
+        else:
+            import shutil
+            shutil.rmtree(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.symlink_to(folder.resolve())
+    return {"name": name, "binary": binary, "exit": 0 if "error" not in summary else 1,
+            "wall_s": summary["wall_time_s"], "peak_mb": None, "threads": summary.get("threads"),
+            "adopted_from": str(folder.relative_to(ROOT)), "summary": summary}
+
+
+def wall(rec):
+    """The wall time, marked ‡ when the run was adopted from another script's runs."""
+    return f"{rec['wall_s']:.1f}" + (" ‡" if rec.get("adopted_from") else "")
+
+
+def memory(rec):
+    return "—" if rec.get("peak_mb") is None else f"{rec['peak_mb']:.0f}"
+
+
+def columns(name):
+    with open(OUT / name / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def curve(path):
+    rows = [line for line in open(path) if not line.startswith("#")]
+    data = [(float(r["t_s"]), float(r["H_m"])) for r in csv.DictReader(rows)]
+    return np.array(data).T
+
+
+def rms_from(t, h, reference, until=0.12):
+    """RMS of H − H_ref at the reference's points up to `until` (t after contact; contact at t = 0 here)."""
+    rt, rh = reference
+    keep = (rt <= until + 1e-9) & (rt <= t[-1])
+    return float(np.sqrt(np.mean((np.interp(rt[keep], t, h) - rh[keep]) ** 2)))
+
+
+def plotting():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def chart(plt, name, series, ylabel, title):
+    """One log-log chart: each series (label, [(wall, error, point label)], style) with its points labelled."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    for label, points, style in series:
+        points = [p for p in points if p[1] is not None and p[1] > 0 and math.isfinite(p[1])]
+        if not points:
+            continue
+        w, e, tags = zip(*points)
+        ax.loglog(w, e, style, label=label, ms=6)
+        for wi, ei, tag in zip(w, e, tags):
+            ax.annotate(tag, (wi, ei), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set(xlabel="wall time [s]", ylabel=ylabel, title=title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    path = ROOT / "docs" / "images" / f"error_vs_time_{name}.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return f"images/{path.name}"
+
+
+def greenhow_lin(records, plt, dsph_root):
+    bem, exp = curve(BEM), curve(EXPERIMENT)
+    rows, series = [], []
+    for cfl, style in ((0.2, "o-"), (0.1, "s--")):
+        points = []
+        for dx in (10, 5, 2.5):
+            rec = records.get(f"greenhow_lin_dx{dx:g}_cfl{cfl:g}")
+            if not rec:
+                continue
+            c = columns(rec["name"])
+            e_bem, e_exp = rms_from(c["t"], c["penetration"], bem), rms_from(c["t"], c["penetration"], exp)
+            s = rec["summary"]
+            rows.append([f"plunge, dx {dx:g} mm, Courant {cfl:g}", s["total_particles"], s["steps"], wall(rec),
+                         memory(rec), f"{1e3 * e_bem:.2f}", f"{1e3 * e_exp:.2f}"])
+            points.append((rec["wall_s"], 1e3 * e_bem, f"{dx:g}"))
+        series.append((f"plunge, Courant {cfl:g}", points, style))
+    dsph = []
+    for dp in (10, 5, 2.5):
+        path = Path(dsph_root) / f"dp{dp:g}" / "result" / "summary.json"
+        if path.is_file():
+            s = json.loads(path.read_text())
+            dsph.append((s["wall_time_s"], 1e3 * s["rms_bem_m"], f"{dp:g}"))
+            rows.append([f"DualSPHysics {s.get('version', '')}, dp {dp:g} mm".replace("  ", " "), s.get("particles", "—"),
+                         s.get("steps", "—"), f"{s['wall_time_s']:.1f}", "—", f"{1e3 * s['rms_bem_m']:.2f}",
+                         f"{1e3 * s['rms_exp_m']:.2f}" if s.get("rms_exp_m") is not None else "—"])
+    if dsph:
+        series.append(("DualSPHysics (weakly compressible), Courant 0.2", dsph, "^-"))
+    image = chart(plt, "greenhow_lin", series, "penetration RMS from the boundary elements [mm]",
+                  "Greenhow & Lin entry: error against wall time (labels: dx in mm)")
+    lines = ["### Greenhow & Lin entry", "",
+             "Penetration RMS up to 0.12 s from the boundary-element solution (the curve a converged 2D solution "
+             "approaches) and, as a second column, from the experiment, which the converged solution does not "
+             "approach (the boundary elements lie 7.6 mm from it): a smaller error against the experiment is no "
+             "better solution.", "",
+             "run | particles | steps | wall time [s] | peak memory [MB] | RMS from the boundary elements [mm] | RMS from the experiment [mm]",
+             "--- | ---: | ---: | ---: | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in rows), "",
+             f"![Greenhow & Lin: error against wall time]({image})", ""]
+    if dsph:
+        lines += equal_error_ratio(series)
+    return lines
+
+
+def equal_error_ratio(series):
+    """The ratio of wall times at equal error, read off the two fronts (log-log interpolation of
+    DualSPHysics' front at each plunge point whose error it spans)."""
+    fronts = {label: sorted(p[:2] for p in points) for label, points, _ in series}
+    dsph = next(v for k, v in fronts.items() if k.startswith("DualSPHysics"))
+    out = []
+    for label, points in fronts.items():
+        if label.startswith("DualSPHysics"):
+            continue
+        for wall, error in points:
+            errs = np.log([e for _, e in dsph])
+            walls = np.log([w for w, _ in dsph])
+            order = np.argsort(errs)
+            if errs.min() <= math.log(error) <= errs.max():
+                w_dsph = math.exp(np.interp(math.log(error), errs[order], walls[order]))
+                out.append(f"{label}, {error:.2f} mm in {wall:.1f} s: DualSPHysics would need {w_dsph:.0f} s "
+                           f"(×{w_dsph / wall:.1f})")
+    if not out:
+        best = min(e for _, e in dsph)
+        return [f"No plunge point lies within DualSPHysics' range of errors ({best:.2f} mm at its finest): "
+                "every plunge run here is more accurate than DualSPHysics' finest, so no equal-error ratio is read "
+                "off; the table gives the wall times.", ""]
+    return ["Wall time at equal error, DualSPHysics' front interpolated (log-log) at plunge's errors: "
+            + "; ".join(out) + ".", ""]
+
+
+def still_tank(records, plt):
+    rows, points = [], []
+    for name, _, dx, _ in CASES["still_tank"]:
+        rec = records.get(name)
+        if not rec:
+            continue
+        s = rec["summary"]
+        e = s["metrics"].get("hydrostatic_pressure_error")
+        rows.append([f"{dx:g}", s["total_particles"], s["steps"], wall(rec), f"{e:.2e}"])
+        points.append((rec["wall_s"], e, f"{dx:g}"))
+    image = chart(plt, "still_tank", [("plunge, Courant 0.2", points, "o-")],
+                  "‖p − ρg(d − y)‖ / ‖ρg(d − y)‖", "Still tank, 1 s: error against wall time (labels: dx in mm)")
+    return ["### Still tank", "", "1 s of still water at spacings that divide the basin's width and depth (the surface "
+            "then sits exactly at 0.3 m); relative L2 error of the pressure against hydrostatics.", "",
+            "dx [mm] | particles | steps | wall time [s] | pressure error", "---: | ---: | ---: | ---: | ---:",
+            *(" | ".join(map(str, r)) for r in rows), "", f"![Still tank: error against wall time]({image})", ""]
+
+
+def buoyancy(records, plt):
+    rows, points = [], []
+    for name, _, dx, _ in CASES["buoyancy"]:
+        rec = records.get(name)
+        if not rec:
+            continue
+        s = rec["summary"]
+        e = abs(s["metrics"].get("buoyancy_error", math.nan))
+        rows.append([f"{dx:g}", s["total_particles"], s["steps"], wall(rec), f"{100 * e:.3f} %"])
+        points.append((rec["wall_s"], e, f"{dx:g}"))
+    image = chart(plt, "buoyancy", [("plunge, Courant 0.2", points, "o-")], "|F_y − ρgπr²| / ρgπr²",
+                  "Fixed cylinder 0.15 m deep: error against wall time (labels: dx in mm)")
+    return ["### Buoyancy of the fixed cylinder", "", "The vertical load's mean over the second half of 0.5 s against "
+            "ρgπr² = 93.23 N/m.", "", "dx [mm] | particles | steps | wall time [s] | |error|",
+            "---: | ---: | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in rows), "",
+            f"![Buoyancy: error against wall time]({image})", ""]
+
+
+def reference_drop(records, plt, plunge):
+    names = [n for n, *_ in CASES["reference_drop"] if n in records]
+    if len(names) < 3:
+        return []
+    out = OUT / "reference_drop_converge"
+    subprocess.run([str(plunge), "converge", "scenes/seed_rho500.toml", "--runs",
+                    ",".join(str(OUT / n) for n in names), "--out", str(out)], cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    report = json.loads((out / "convergence.json").read_text())
+    quantities = {q["name"]: q for q in report["quantities"]}
+    wall = {round(r["dx"] * 1e3, 6): records[f"reference_drop_dx{r['dx'] * 1e3:g}"]["wall_s"] for r in report["runs"]}
+    rows, series = [], []
+    for key, label, style in (("wall_right_force_peak", "peak right-wall load", "o-"),
+                              ("runup_right_peak", "peak run-up, right wall", "s--")):
+        q = quantities[key]
+        ext = q["extrapolated"]
+        points = []
+        for dx, v in zip(q["dx"], q["values"]):
+            err = abs(v - ext) / abs(ext) if ext is not None and v is not None else None
+            points.append((wall[round(dx * 1e3, 6)], err, f"{dx * 1e3:g}"))
+        rows.append([label, " / ".join(f"{v:.4g}" for v in q["values"]), q["convergence"],
+                     "—" if q["order"] is None else f"{q['order']:.2f}", "—" if ext is None else f"{ext:.4g}",
+                     "—" if q["gci_fine"] is None else f"{100 * q['gci_fine']:.1f} %"])
+        if ext is not None:
+            series.append((f"{label}, against its extrapolation", points, style))
+    lines = ["### The reference drop: peak wall load and run-up", "",
+             "scenes/seed_rho500.toml to 1.5 s at dx " + " / ".join(f"{r['dx'] * 1e3:g}" for r in report["runs"])
+             + " mm (fine to coarse), estimated by `plunge converge --runs …` (Celik et al. 2008): no closed form "
+             "exists, so the error is the distance from the series' own extrapolation, where the series converges "
+             "monotonically.", "",
+             "quantity | values, fine to coarse | convergence | order | extrapolated | GCI fine",
+             "--- | --- | --- | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in rows), ""]
+    if series:
+        image = chart(plt, "reference_drop", series, "|value − extrapolated| / |extrapolated|",
+                      "Reference drop: error against wall time (labels: dx in mm)")
+        lines += [f"![Reference drop: error against wall time]({image})", ""]
+    else:
+        lines += ["Neither series converges monotonically over these spacings: no extrapolation, no error against "
+                  "wall time to draw; the finest pair's difference is in out/error_vs_time/reference_drop_converge/.", ""]
+    return lines
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--fresh", action="store_true")
+    ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
+    ap.add_argument("--dualsphysics", type=Path, default=ROOT / "out" / "dualsphysics")
+    ap.add_argument("--only", default="", help="cases to (re)run, comma-separated; the others from the cache")
+    args = ap.parse_args()
+    binary = digest(args.plunge)
+    only = {c for c in args.only.split(",") if c}
+    records = {}
+    adopted = OUT / "adopted.json"
+    known = json.loads(adopted.read_text()) if adopted.is_file() and not args.fresh else {}
+    for case, runs in CASES.items():
+        for name, scene, dx, sets in runs:
+            cached = OUT / name / "record.json"
+            if only and case not in only and name in known:
+                records[name] = known[name]
+                continue
+            if only and case not in only and cached.is_file():
+                records[name] = json.loads(cached.read_text())
+                continue
+            other = elsewhere(name)
+            if (not only or case not in only) and other and (other / "summary.json").is_file():
+                records[name] = known[name] = adopt(name, other, "adopted")
+                continue
+            records[name] = run(args.plunge, binary, name, scene, dx, sets, args.threads, args.fresh)
+            known.pop(name, None)
+    OUT.mkdir(parents=True, exist_ok=True)
+    adopted.write_text(json.dumps(known, indent=1) + "\n")
+    plt = plotting()
+    stamps = {r["binary"] for r in records.values() if not r.get("adopted_from")}
+    origins = sorted({str(Path(r["adopted_from"]).parent) for r in records.values() if r.get("adopted_from")})
+    provenance = ROOT / "out" / "validation" / "provenance.txt"
+    made = dict(line.split("=", 1) for line in provenance.read_text().split() if "=" in line) if provenance.is_file() else {}
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                            text=True).stdout.strip()
+    lines = [TITLE, "",
+             f"Generated by `scripts/error_vs_time.py` (runs of plunge binary {', '.join(sorted(stamps)) or '—'}, checkout "
+             f"`{commit}`, {time.strftime('%Y-%m-%d')}; {args.threads} solver threads, one run at a time on the shared "
+             "2-core machine). Each error is measured against what its case converges to; each chart is log-log, "
+             "error against wall time, each point labelled with its dx; Courant 0.2 (the default) unless said. "
+             "The driven cylinder's added mass against potential flow is in docs/validation.md."
+             + (f" Wall times marked ‡ are those of the same runs made for docs/validation.md ({', '.join(origins)}: "
+                f"scripts/validation-runs.sh and scripts/convergence.py, commit `{made.get('commit', '?')}`, "
+                f"{made.get('threads', '?')} threads, one run at a time beside other work), adopted rather than run twice; "
+                "the solver's own wall time, without the process start." if origins else ""), ""]
+    lines += greenhow_lin(records, plt, args.dualsphysics)
+    lines += still_tank(records, plt)
+    lines += buoyancy(records, plt)
+    lines += reference_drop(records, plt, args.plunge)
+    replace_section(REPORT, TITLE, lines)
+    print(f"wrote {REPORT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
