@@ -337,10 +337,11 @@ fmi2Status fmi2SetString(fmi2Component c,
                          size_t nvr,
                          const fmi2String *value);
 
-// Not provided (`providesDirectionalDerivative="false"`): logs and returns fmi2Error.
+// The force outputs' derivatives with respect to the body's acceleration inputs (−M, the added-mass
+// matrix; `directional_derivative`): dvUnknown = J dvKnown.
 //
 // # Safety
-// `c` must be NULL or a live instance.
+// `c` must be NULL or a live instance; the arrays must hold `n_unknown` and `n_known` elements.
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         const fmi2ValueReference *vUnknownRef,
                                         size_t nUnknown,

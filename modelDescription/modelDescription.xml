@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="plunge"
-  guid="{70aa3159-0ac6-052f-ec8b-4ede7cadb438}"
+  guid="{432103f1-5ab9-60c8-5611-655cabeb1224}"
   description="2D incompressible SPH basin with a rigid circular cylinder whose motion is prescribed by the inputs; outputs the hydrodynamic force of the fluid on the cylinder per metre of span (SI units, y up, gauge pressure, gravity excluded)."
   generationTool="plunge-fmu 0.1.0"
   version="0.1.0"
@@ -19,7 +19,7 @@
     canNotUseMemoryManagementFunctions="true"
     canGetAndSetFMUstate="true"
     canSerializeFMUstate="true"
-    providesDirectionalDerivative="false"/>
+    providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -240,24 +240,24 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
+      <Unknown index="19" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="20" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="21" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="22" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="23" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="24" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="25" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="26" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="27" dependencies="17 18" dependenciesKind="dependent dependent"/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="19"/>

@@ -28,6 +28,9 @@ pub struct BodyObservables {
     pub torque: f64,
     /// Heave added mass M_yy of the last step (free motion only; 0 otherwise), kg/m.
     pub added_mass: f64,
+    /// The whole added-mass matrix M of the last step, row-major (`added_mass` is `[1][1]`): the fluid's
+    /// force responds to the body's acceleration as ∂F_i/∂a_j = −M_ij, kg/m.
+    pub added_mass_matrix: [[f64; 2]; 2],
     /// The body's mechanical energy ½ m |v|² + ½ I ω² + m g y_c, J/m.
     pub energy: f64,
 }
@@ -155,6 +158,7 @@ impl Simulation {
                 force_viscous_y: load.viscous.y,
                 torque: load.torque,
                 added_mass: b.added_mass[1][1],
+                added_mass_matrix: b.added_mass,
                 energy: 0.5 * b.mass * b.velocity.norm_squared()
                     + 0.5 * b.inertia * b.angular_velocity * b.angular_velocity
                     + b.mass * scene.fluid.gravity * b.center.y,

@@ -56,6 +56,21 @@ pub fn documentation_html() -> String {
          fluid on the body, gravity excluded (a body at rest under water feels its buoyancy as a positive \
          <code>force.y</code>).</p>\n",
     );
+    h.push_str(
+        "<h2>Directional derivatives</h2>\n<p><code>fmi2GetDirectionalDerivative</code> gives the force \
+         outputs' response to the acceleration inputs: &#8706;F<sub>i</sub>/&#8706;a<sub>j</sub> = \
+         &minus;M<sub>ij</sub> for <code>force.x/y</code>, <code>force.pressure.x/y</code> and \
+         <code>force_mean.x/y</code> with respect to <code>body.ax</code>, <code>body.ay</code>, M the \
+         added-mass matrix the solver measures at the end of every communication step from the pressure \
+         responses to unit accelerations (<code>added_mass</code> is M<sub>yy</sub>); the viscous parts and \
+         the torque do not respond (0). It is the Jacobian a master needs to couple a light body stably \
+         (moving &minus;M a to the body's side of Newton's law). It holds for an acceleration held over the \
+         next step at the geometry of the last step's end, and is zero before the first step and while the \
+         body is out of the water. Derivatives with respect to position or velocity, and of other outputs, \
+         are not provided: such a request returns fmi2Error with a message and leaves the instance as it \
+         was. ModelStructure declares the force outputs dependent on <code>body.ax</code> and \
+         <code>body.ay</code> and every other output on no input.</p>\n",
+    );
     for (title, causality) in [
         ("Parameters", Causality::Parameter),
         ("Inputs", Causality::Input),

@@ -153,6 +153,30 @@ impl Instance {
         Ok(self.store.real(Self::variable(vr, "Real")?))
     }
 
+    /// `fmi2GetDirectionalDerivative`: the force outputs' response to the body's acceleration, from the
+    /// added-mass matrix the solver measured at the end of the last step (zero before the first step:
+    /// see `directional_derivative`).
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), FmuError> {
+        let running = self.running.as_ref().ok_or_else(|| {
+            FmuError::unsupported(
+                "the directional derivatives exist once the fluid is laid out: after fmi2ExitInitializationMode",
+            )
+        })?;
+        let m = running
+            .simulation
+            .body()
+            .map_or([[0.0; 2]; 2], |b| b.added_mass);
+        crate::directional_derivative::directional_derivative(
+            m, unknowns, knowns, dv_known, dv_unknown,
+        )
+    }
+
     pub fn get_integer(&self, vr: u32) -> Result<i32, FmuError> {
         Ok(self.store.integer(Self::variable(vr, "Integer")?))
     }
@@ -255,6 +279,33 @@ impl Instance {
         self.logger.event("reset");
     }
 
+    /// A master that sets the body's inputs only after initialization (libcosim applies start values
+    /// then) has not moved the body: it has told the FMU where it starts. Before the first step, a
+    /// position input away from where the fluid was laid out lays the initial state out again there
+    /// (no particle inside the body, the same bits as an initialization at that position); after the
+    /// first step a jump is a jump (`do_step`'s warning).
+    fn lay_out_again_if_moved_before_the_first_step(&mut self) -> Result<(), FmuError> {
+        if self.clock.steps != 0 {
+            return Ok(());
+        }
+        let position = self.input_position();
+        let laid_out = self
+            .running
+            .as_ref()
+            .and_then(|r| r.simulation.body())
+            .map(|b| b.center);
+        if laid_out.is_none_or(|c| c == position) {
+            return Ok(());
+        }
+        let from = laid_out.expect("checked");
+        self.logger.event(&format!(
+            "body position input ({}, {}) m set after initialization, before the first step: the initial \
+             state is laid out again around it (it was laid out at ({}, {}) m)",
+            position.x, position.y, from.x, from.y
+        ));
+        self.exit_initialization_mode()
+    }
+
     fn input_position(&self) -> Vector2<f64> {
         Vector2::new(self.store.real(Var::BodyX), self.store.real(Var::BodyY))
     }
@@ -274,6 +325,23 @@ impl Instance {
         let position = self.input_position();
         let velocity = self.input_velocity();
         let acceleration = self.input_acceleration();
+        {
+            let simulation = &self
+                .running
+                .as_ref()
+                .expect("step complete implies a simulation")
+                .simulation;
+            let scene = simulation.scene();
+            let (dx, width) = (scene.numerics.dx, scene.basin.width);
+            let highest = plunge_core::scene::highest_body_centre(&scene.basin, dx);
+            let radius = simulation
+                .body()
+                .expect("the FMU's scenes have a body")
+                .radius;
+            check_inside_basin(position, radius, width, highest)?;
+            check_trajectory_height(position.y, velocity.y, acceleration.y, h, highest)?;
+        }
+        self.lay_out_again_if_moved_before_the_first_step()?;
         let tolerance = self.store.real(Var::JumpTolerance);
         let target = self.clock.solver_time_at_end(t, h);
         let running = self
@@ -281,13 +349,8 @@ impl Instance {
             .as_mut()
             .expect("step complete implies a simulation");
         let simulation = &mut running.simulation;
-        let scene = simulation.scene();
-        let (dx, width) = (scene.numerics.dx, scene.basin.width);
-        let highest = plunge_core::scene::highest_body_centre(&scene.basin, dx);
+        let dx = simulation.scene().numerics.dx;
         let body = simulation.body().expect("the FMU's scenes have a body");
-        let radius = body.radius;
-        check_inside_basin(position, radius, width, highest)?;
-        check_trajectory_height(position.y, velocity.y, acceleration.y, h, highest)?;
         let mut status = Status::Ok;
         let jump = (position - body.center).norm();
         if jump > tolerance * dx {

@@ -9,6 +9,7 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod communication_clock;
+pub mod directional_derivative;
 pub mod documentation;
 pub mod exports;
 pub mod fmi2_types;

@@ -1,5 +1,6 @@
 //! modelDescription.xml, written from the variable table, and the GUID derived from its contents.
 
+use crate::directional_derivative::{DIFFERENTIATED_OUTPUTS, DIFFERENTIATION_INPUTS};
 use crate::variables::{Causality, LogCategory, Variable, DEFAULT_EXPERIMENT, UNITS, VARIABLES};
 use std::fmt::Write;
 
@@ -81,7 +82,7 @@ fn xml_with_guid(guid: &str) -> String {
          maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
          canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
          canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    \
-         providesDirectionalDerivative=\"false\"/>"
+         providesDirectionalDerivative=\"true\"/>"
     )
     .unwrap();
 
@@ -135,8 +136,32 @@ fn xml_with_guid(guid: &str) -> String {
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(k, _)| k + 1)
         .collect();
+    // The force outputs depend directly on the acceleration inputs (through the added mass, the
+    // directional derivatives provided); every other output on no input at a communication point.
+    let index_of = |var| {
+        VARIABLES
+            .iter()
+            .position(|v| v.var == var)
+            .expect("in the table")
+            + 1
+    };
+    let inputs: Vec<String> = DIFFERENTIATION_INPUTS
+        .iter()
+        .map(|&v| index_of(v).to_string())
+        .collect();
     for index in &outputs {
-        writeln!(x, "      <Unknown index=\"{index}\"/>").unwrap();
+        let var = VARIABLES[index - 1].var;
+        if DIFFERENTIATED_OUTPUTS.contains(&var) {
+            let kinds = vec!["dependent"; inputs.len()].join(" ");
+            writeln!(
+                x,
+                "      <Unknown index=\"{index}\" dependencies=\"{}\" dependenciesKind=\"{kinds}\"/>",
+                inputs.join(" ")
+            )
+            .unwrap();
+        } else {
+            writeln!(x, "      <Unknown index=\"{index}\" dependencies=\"\"/>").unwrap();
+        }
     }
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
     // Every output is `calculated` at initialization (the fluid is laid out around the body there).
@@ -209,7 +234,29 @@ mod tests {
             .unwrap()
             + 1;
         assert!(xml.contains(&format!(
-            "<Outputs>\n      <Unknown index=\"{first_output}\"/>"
+            "<Outputs>\n      <Unknown index=\"{first_output}\" dependencies="
         )));
+    }
+
+    /// The force outputs declare their dependence on body.ax and body.ay (the directional derivatives
+    /// provided), every other output none.
+    #[test]
+    fn the_force_outputs_depend_on_the_acceleration_inputs() {
+        let xml = model_description_xml();
+        let index = |name: &str| VARIABLES.iter().position(|v| v.name == name).unwrap() + 1;
+        let (ax, ay) = (index("body.ax"), index("body.ay"));
+        for name in ["force.y", "force_mean.x", "torque"] {
+            let line = format!(
+                "<Unknown index=\"{}\" dependencies=\"{ax} {ay}\" dependenciesKind=\"dependent dependent\"/>",
+                index(name)
+            );
+            assert!(xml.contains(&line), "{name}: {line}");
+        }
+        let line = format!(
+            "<Unknown index=\"{}\" dependencies=\"\"/>",
+            index("penetration")
+        );
+        assert!(xml.contains(&line));
+        assert!(xml.contains("providesDirectionalDerivative=\"true\""));
     }
 }

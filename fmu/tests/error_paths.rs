@@ -325,11 +325,13 @@ fn unsupported_functions_log_and_keep_the_state() {
     let mut i = 0;
     // SAFETY: live instance; the pointers are valid or unused.
     unsafe {
+        let (unknown, known, dv) = (vr("force.y"), vr("body.y"), 1.0);
+        let mut out = 0.0;
         assert_eq!(
-            (f.fmi2GetDirectionalDerivative)(inst.c, null(), 0, null(), 0, null(), null_mut()),
+            (f.fmi2GetDirectionalDerivative)(inst.c, &unknown, 1, &known, 1, &dv, &mut out),
             ERROR
         );
-        assert!(inst.log.has("directional derivatives"));
+        assert!(inst.log.has("with respect to `body.y`"));
         assert_eq!(
             (f.fmi2SetRealInputDerivatives)(inst.c, null(), 0, null(), null()),
             ERROR

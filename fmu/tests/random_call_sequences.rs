@@ -1264,15 +1264,13 @@ impl<'a> Runner<'a> {
         unsafe {
             match call {
                 Call::Unsupported(which) => match which {
-                    F::DirectionalDerivative => (f.fmi2GetDirectionalDerivative)(
-                        c,
-                        null(),
-                        0,
-                        null(),
-                        0,
-                        null(),
-                        null_mut(),
-                    ),
+                    // A derivative the FMU does not provide (with respect to a position): refused,
+                    // the state kept; the provided ones are tested in tests/directional_derivative.rs.
+                    F::DirectionalDerivative => {
+                        let (unknown, known, dv) = (vr("force.y"), vr("body.y"), 1.0);
+                        let mut out = 0.0;
+                        (f.fmi2GetDirectionalDerivative)(c, &unknown, 1, &known, 1, &dv, &mut out)
+                    }
                     F::SetInputDerivatives => {
                         (f.fmi2SetRealInputDerivatives)(c, null(), 0, null(), null())
                     }

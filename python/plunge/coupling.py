@@ -46,6 +46,11 @@ class StepResult:
     displacement: np.ndarray
 
 
+# Where a scheme takes its added mass from: the FMU's `added_mass` output, or the standard's directional
+# derivative of the force by the acceleration (fmi2GetDirectionalDerivative), which any FMI master can ask.
+ADDED_MASS_SOURCES = ("output", "derivative")
+
+
 class CouplingScheme:
     """What the three schemes share: the fluid, the body, the last step's force and acceleration and the
     running added-mass estimate. `start(force, external)` sets the history at t = 0; `step(t, h, external)`
@@ -53,9 +58,13 @@ class CouplingScheme:
 
     name = ""
 
-    def __init__(self, fluid: Fluid, body: RigidBody, added_mass_window: int = 10, added_mass_factor: float = 1.5):
+    def __init__(self, fluid: Fluid, body: RigidBody, added_mass_window: int = 10, added_mass_factor: float = 1.5,
+                 added_mass_source: str = "output"):
+        if added_mass_source not in ADDED_MASS_SOURCES:
+            raise ValueError(f"added_mass_source {added_mass_source!r}: one of {', '.join(ADDED_MASS_SOURCES)}")
         self.fluid, self.body = fluid, body
         self.added_mass_window, self.added_mass_factor = added_mass_window, added_mass_factor
+        self.added_mass_source = added_mass_source
         self.gravity = np.array([0.0, -GRAVITY])
         self.force = np.zeros(2)  # force_mean of the last step
         self.acceleration = self.gravity.copy()  # the body's acceleration over the last step
@@ -101,7 +110,12 @@ class CouplingScheme:
         a, out, force, iterations, residual = self.solve(a, u, h, t)
         displacement = self.body.advance(a, h)
         window = max(1, self.added_mass_window)
-        self._recent_added_mass = (self._recent_added_mass + [max(out["added_mass"], 0.0)])[-window:]
+        if self.added_mass_source == "derivative":
+            # The standard's Jacobian alone: ∂force_mean.y/∂body.ay = −M_yy.
+            measured = -self.fluid.force_acceleration_derivative()[1, 1]
+        else:
+            measured = out["added_mass"]
+        self._recent_added_mass = (self._recent_added_mass + [max(measured, 0.0)])[-window:]
         self.force, self.acceleration = force, a
         self.added_mass = self.added_mass_factor * max(self._recent_added_mass)
         return StepResult(a, out, force, iterations, residual, displacement)
@@ -217,7 +231,7 @@ SCHEME_CLASSES = {c.name: c for c in (ExplicitCoupling, AddedMassCoupling, Impli
 
 def make_scheme(name: str, fluid: Fluid, body: RigidBody, **options) -> CouplingScheme:
     """The scheme called `name` (one of SCHEMES); ImplicitCoupling takes rtol, max_iterations, omega_max,
-    every scheme added_mass_window and added_mass_factor."""
+    every scheme added_mass_window, added_mass_factor and added_mass_source."""
     if name not in SCHEME_CLASSES:
         raise ValueError(f"scheme {name!r}: one of {', '.join(SCHEMES)}")
     cls = SCHEME_CLASSES[name]
@@ -252,6 +266,7 @@ class FreeFallCase:
     # estimate jumps from step to step while the cylinder crosses the surface.
     added_mass_window: int = 10
     added_mass_factor: float = 1.5
+    added_mass_source: str = "output"  # or "derivative": −∂force_mean.y/∂body.ay from fmi2GetDirectionalDerivative
     basin_width: float = 1.0
     water_depth: float = 0.3
     clearance: float | None = None  # stop cleanly before the gap to the floor/a wall falls below this (default dx/2)
@@ -355,7 +370,7 @@ def run_free_fall(case: FreeFallCase, fmu_path=None, progress: Callable[[int, in
     body = RigidBody.from_density(case.density, case.radius, case.start, case.velocity, case.basin_width, clearance)
     scheme = make_scheme(case.scheme, fmu, body, rtol=case.rtol, max_iterations=case.max_iterations,
                          omega_max=case.omega_max, added_mass_window=case.added_mass_window,
-                         added_mass_factor=case.added_mass_factor)
+                         added_mass_factor=case.added_mass_factor, added_mass_source=case.added_mass_source)
     result = CouplingResult(case=case)
     recorder = _Recorder(body)
     u = np.zeros(2)

@@ -17,6 +17,7 @@ from ctypes import byref
 from pathlib import Path
 from typing import Iterator, Sequence
 
+import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException, calloc, free
 from fmpy.fmi2 import (
@@ -241,6 +242,14 @@ class Fluid:
     def outputs(self, names: Sequence[str] = COUPLING_OUTPUTS) -> dict[str, float]:
         """The outputs after the last step (forces in N/m, run-up in m, added mass in kg/m), by name."""
         return dict(zip(names, self.get(*names)))
+
+    def force_acceleration_derivative(self) -> np.ndarray:
+        """J[i, j] = ∂force_mean_i/∂a_j (i, j over x, y) by fmi2GetDirectionalDerivative: −M, the added-mass
+        matrix the FMU measured at the end of the last step (zero before the first)."""
+        unknowns = [self.variables[n].valueReference for n in ("force_mean.x", "force_mean.y")]
+        knowns = [self.variables[n].valueReference for n in ("body.ax", "body.ay")]
+        columns = [self.call("getDirectionalDerivative", unknowns, [k], [1.0]) for k in knowns]
+        return np.array(columns, dtype=float).T
 
     def get_integer(self, name: str) -> int:
         """The value of an Integer variable."""

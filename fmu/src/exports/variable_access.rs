@@ -1,4 +1,4 @@
-//! Getting and setting variables by value reference, and the directional derivatives (not provided).
+//! Getting and setting variables by value reference, and the directional derivatives.
 
 use super::guard::{input_array, output_array, with_instance};
 use crate::fmi2_types::{
@@ -229,10 +229,11 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
-/// Not provided (`providesDirectionalDerivative="false"`): logs and returns fmi2Error.
+/// The force outputs' derivatives with respect to the body's acceleration inputs (−M, the added-mass
+/// matrix; `directional_derivative`): dvUnknown = J dvKnown.
 ///
 /// # Safety
-/// `c` must be NULL or a live instance.
+/// `c` must be NULL or a live instance; the arrays must hold `n_unknown` and `n_known` elements.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
@@ -243,17 +244,17 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dv_known: *const fmi2Real,
     dv_unknown: *mut fmi2Real,
 ) -> Status {
-    let _ = (
-        v_unknown_ref,
-        n_unknown,
-        v_known_ref,
-        n_known,
-        dv_known,
-        dv_unknown,
-    );
-    with_instance(c, FmiFunction::GetDirectionalDerivative, |_| {
-        Err(FmuError::unsupported(
-            "directional derivatives are not provided by this FMU",
-        ))
+    with_instance(c, FmiFunction::GetDirectionalDerivative, |instance| {
+        // SAFETY: n_unknown and n_known elements, by the caller's contract.
+        let (unknowns, knowns, dv_known, dv_unknown) = unsafe {
+            (
+                input_array(v_unknown_ref, n_unknown, "vUnknown_ref")?,
+                input_array(v_known_ref, n_known, "vKnown_ref")?,
+                input_array(dv_known, n_known, "dvKnown")?,
+                output_array(dv_unknown, n_unknown, "dvUnknown")?,
+            )
+        };
+        instance.directional_derivative(unknowns, knowns, dv_known, dv_unknown)?;
+        Ok(Status::Ok)
     })
 }
