@@ -9,7 +9,9 @@
 //! For each case: advance to its start time with the solver's own stable steps (not measured), clear
 //! the pass timings, take `--steps` more steps and print the mean wall time per step of every pass, "—"
 //! for a pass the scene never ran. The reference drop is measured after the cylinder entered the water
-//! (t = 0.40 s; contact at 0.32 s).
+//! (t = 0.40 s; contact at 0.32 s). The FMU case steps as the FMU does for a master at h = 1 ms: the
+//! cylinder prescribed (held above still water), `advance_to` each millisecond, the added mass estimated
+//! at each communication step's end; its figures are per solver step.
 use plunge::step::Pass;
 use plunge::{Scene, Simulation};
 use std::time::Instant;
@@ -19,6 +21,8 @@ struct Case {
     scene: &'static str,
     overrides: &'static [&'static str],
     start: f64,
+    /// Stepped as the FMU steps (communication steps of this length, the added mass estimated).
+    communication_step: Option<f64>,
 }
 
 const CASES: &[Case] = &[
@@ -27,6 +31,7 @@ const CASES: &[Case] = &[
         scene: "scenes/still_tank.toml",
         overrides: &[],
         start: 0.0,
+        communication_step: None,
     },
     Case {
         name: "still tank, ν = 0, no repulsion, no shifting",
@@ -38,24 +43,35 @@ const CASES: &[Case] = &[
             "numerics.shifting=false",
         ],
         start: 0.0,
+        communication_step: None,
     },
     Case {
         name: "sloshing tank",
         scene: "scenes/sloshing.toml",
         overrides: &[],
         start: 0.2,
+        communication_step: None,
     },
     Case {
         name: "buoyancy (fixed cylinder)",
         scene: "scenes/buoyancy.toml",
         overrides: &[],
         start: 0.0,
+        communication_step: None,
     },
     Case {
         name: "reference drop (ρ 500), in the water",
         scene: "scenes/seed_rho500.toml",
         overrides: &[],
         start: 0.40,
+        communication_step: None,
+    },
+    Case {
+        name: "FMU, cylinder held above still water, h = 1 ms",
+        scene: "scenes/seed_rho500.toml",
+        overrides: &["body.motion=\"prescribed\""],
+        start: 0.0,
+        communication_step: Some(0.001),
     },
 ];
 
@@ -91,10 +107,21 @@ fn main() {
         }
         sim.clear_pass_timings();
         let wall = Instant::now();
-        for _ in 0..steps {
-            let dt = sim.stable_dt();
-            sim.advance_by(dt).expect("step");
+        let first = sim.state().steps;
+        if let Some(h) = case.communication_step {
+            sim.set_added_mass_estimation(true);
+            let mut k = 0;
+            while sim.state().steps - first < steps as u64 {
+                k += 1;
+                sim.advance_to(case.start + k as f64 * h).expect("step");
+            }
+        } else {
+            for _ in 0..steps {
+                let dt = sim.stable_dt();
+                sim.advance_by(dt).expect("step");
+            }
         }
+        let steps = (sim.state().steps - first) as usize;
         let total = wall.elapsed().as_secs_f64() / steps as f64;
         eprintln!("{}: {:.2} ms per step", case.name, total * 1e3);
         rows.push((
@@ -102,10 +129,11 @@ fn main() {
             sim.particles().len(),
             total,
             sim.pass_timings().clone(),
+            steps,
         ));
     }
     print!("| pass |");
-    for (name, particles, _, _) in &rows {
+    for (name, particles, _, _, _) in &rows {
         print!(" {name} ({particles} particles) |");
     }
     print!("\n|---|");
@@ -115,18 +143,18 @@ fn main() {
     println!();
     for pass in Pass::ALL {
         print!("| {} |", pass.name());
-        for (_, _, _, timings) in &rows {
+        for (_, _, _, timings, steps) in &rows {
             if timings.runs(pass) == 0 {
                 print!(" — |");
             } else {
-                let ms = timings.total(pass).as_secs_f64() * 1e3 / steps as f64;
+                let ms = timings.total(pass).as_secs_f64() * 1e3 / *steps as f64;
                 print!(" {ms:.3} |");
             }
         }
         println!();
     }
     print!("| **whole step** (with the time-step limit) |");
-    for (_, _, total, _) in &rows {
+    for (_, _, total, _, _) in &rows {
         print!(" **{:.3}** |", total * 1e3);
     }
     println!();
