@@ -151,6 +151,13 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          did not converge in Δt)",
     ),
     key(
+        "numerics.body_coupling",
+        "",
+        "a free body's acceleration: `responses` (solve at last step's, then the responses to unit \
+         accelerations, Newton's law closed through the added mass) or `bordered` (two more unknowns of \
+         one system with Newton's law; the responses every `added_mass_refresh` steps)",
+    ),
+    key(
         "numerics.response_tolerance",
         "",
         "relative residual of a free body's two response solves (they close Newton's law through the added \

@@ -85,6 +85,20 @@ pub enum BodyForce {
     Pairwise,
 }
 
+/// How a free body's Newton's law meets the pressure (docs/notes/bordered_body_system.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyCoupling {
+    /// Solve at last step's acceleration, then the two responses to unit accelerations, and close
+    /// (m + M) a = … through the added mass M they give.
+    #[default]
+    Responses,
+    /// The acceleration as two more unknowns of one bordered system (pressure rows and Newton's law),
+    /// preconditioned with the Schur complement m + M of the stored added mass; the responses only every
+    /// `added_mass_refresh` steps, for the added mass reported.
+    Bordered,
+}
+
 /// What the density-invariant source takes as the density of a fluid particle with the body in reach.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -180,6 +194,8 @@ pub struct Numerics {
     /// to 2026-12-18, the Greenhow & Lin entry at dx = 5 mm moved +0.7 then +1.2 mm as the Courant
     /// number halved from 0.2 to 0.05, where every step's responses give +1.4 then +0.9 mm).
     pub added_mass_refresh: usize,
+    /// How a free body's acceleration is found with the pressure (default `responses`).
+    pub body_coupling: BodyCoupling,
     /// Relative residual at which a free body's two added-mass response solves stop (default 1e-1). They
     /// enter the pressure only multiplied by the change of the body's acceleration within a step, and
     /// Newton's law through the 2×2 added-mass matrix, where an error δM moves the acceleration by
@@ -270,6 +286,7 @@ impl Default for Numerics {
             density_invariance: 0.02,
             density_near_body: DensityNearBody::DiscIntegral,
             added_mass_refresh: 1,
+            body_coupling: BodyCoupling::Responses,
             response_tolerance: 1e-1,
             artificial_viscosity: 0.005,
             shifting: true,

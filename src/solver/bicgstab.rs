@@ -24,11 +24,34 @@ pub fn solve(
     tolerance: f64,
     max_iterations: usize,
 ) -> SolveReport {
+    solve_operator(
+        &|v, out| a.multiply(v, out),
+        &|r, z| preconditioner.apply(a, r, z),
+        b,
+        x,
+        tolerance,
+        max_iterations,
+    )
+}
+
+/// y = A v, or z = M⁻¹ r: an operator given by what it does to a vector.
+pub type Operator<'a> = dyn Fn(&[f64], &mut [f64]) + 'a;
+
+/// [`solve`] for an operator and a preconditioner given as functions (a system with more unknowns than
+/// a sparse matrix holds, such as the pressure bordered by the body's acceleration).
+pub fn solve_operator(
+    a: &Operator,
+    preconditioner: &Operator,
+    b: &[f64],
+    x: &mut [f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveReport {
     let n = b.len();
     let b_norm = dot(b, b).sqrt();
     let scale = if b_norm > 0.0 { b_norm } else { 1.0 };
     let mut r = vec![0.0; n];
-    a.multiply(x, &mut r);
+    a(x, &mut r);
     r.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
     let residual = dot(&r, &r).sqrt() / scale;
     if residual <= tolerance || n == 0 {
@@ -73,8 +96,8 @@ pub fn solve(
             .zip(&r)
             .zip(&v)
             .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
-        preconditioner.apply(a, &p, &mut y);
-        a.multiply(&y, &mut v);
+        preconditioner(&p, &mut y);
+        a(&y, &mut v);
         let denominator = dot(&r_hat, &v);
         if denominator == 0.0 || !denominator.is_finite() {
             if restarts < 20 {
@@ -102,8 +125,8 @@ pub fn solve(
                 converged: true,
             };
         }
-        preconditioner.apply(a, &r, &mut z);
-        a.multiply(&z, &mut t);
+        preconditioner(&r, &mut z);
+        a(&z, &mut t);
         let tt = dot(&t, &t);
         omega = if tt > 0.0 { dot(&t, &r) / tt } else { 0.0 };
         x.par_iter_mut()
@@ -123,7 +146,7 @@ pub fn solve(
         }
     }
     // Recompute the true residual: the recursive one can drift after a breakdown.
-    a.multiply(x, &mut t);
+    a(x, &mut t);
     let true_residual = super::parallel::ordered_sum(n, |i| (b[i] - t[i]).powi(2)).sqrt() / scale;
     SolveReport {
         iterations: done,

@@ -7,13 +7,14 @@ use super::body_load::{
     added_mass_from_responses, reaction_on_body, viscous_torque, BodyLoad, BodySurface,
     PairwiseBodyForce,
 };
+use super::bordered_system::solve_bordered;
 use super::boundary_rows::BodyFrame;
 use super::separation::GivenPressure;
 use super::solve::PressureSolver;
 use super::{BodyOutcome, PressureInputs};
 use crate::error::SimulationError;
 use crate::rigid_body::RigidBody;
-use crate::scene::{BodyForce, BodyMotion};
+use crate::scene::{BodyCoupling as BodyCouplingChoice, BodyForce, BodyMotion};
 use crate::step::StepContext;
 use nalgebra::{Matrix2, Vector2};
 
@@ -39,6 +40,11 @@ pub fn responses_due(ctx: &StepContext, inputs: &PressureInputs, body: &RigidBod
 /// at any mass ratio (no explicit-coupling instability). A free body re-solves the responses every
 /// `numerics.added_mass_refresh` steps and reuses them in between: they follow the wetted geometry,
 /// which a step changes by a fraction of dx, and enter only multiplied by a − a₀.
+///
+/// With `numerics.body_coupling = "bordered"` a free body's acceleration comes instead from one solve of
+/// the pressure bordered by Newton's law ([`solve_bordered`]), from `solution` as the warm start (no
+/// solve before); the added mass is then that of the stored responses (re-solved by
+/// [`BodyCoupling::refresh_responses`] when due, after the step's last solve).
 pub fn body_outcome(
     coupling: &BodyCoupling,
     solution: &mut [f64],
@@ -65,7 +71,14 @@ pub fn body_outcome(
     let estimate = b.motion == BodyMotion::Prescribed && inputs.estimate_added_mass;
     let mut added_mass = None;
     let mut new_responses = None;
-    if free || estimate {
+    if free && ctx.numerics.body_coupling == BodyCouplingChoice::Bordered {
+        let (_, response_forces) = coupling.responses(false, free, iterations)?;
+        let added = added_mass_from_responses(response_forces);
+        let other = viscous_force + contact_force + ctx.gravity * b.mass;
+        linear_acceleration =
+            solve_bordered(coupling, solution, known_linear, added, other, iterations)?;
+        added_mass = Some(added);
+    } else if free || estimate {
         let (responses, response_forces) = coupling.responses(refresh, free, iterations)?;
         let base_force = coupling.force(solution, true, &|w| frame.g_minus_a(w, known_linear));
         let added = added_mass_from_responses(response_forces);
@@ -266,6 +279,20 @@ impl<'a> BodyCoupling<'a> {
         let ((x, force_x, iterations_x), (y, force_y, iterations_y)) = (x?, y?);
         *iterations += iterations_x + iterations_y;
         Ok(([x, y], [force_x, force_y]))
+    }
+
+    /// Re-solves the responses (warm-started from the stored ones) and puts their added mass and
+    /// fields into `body`: after a bordered solve, which needs them only for the added mass reported
+    /// and the next steps' preconditioner.
+    pub fn refresh_responses(
+        &self,
+        body: &mut BodyOutcome,
+        iterations: &mut u64,
+    ) -> Result<(), SimulationError> {
+        let (responses, response_forces) = self.responses(true, true, iterations)?;
+        body.added_mass = Some(added_mass_from_responses(response_forces));
+        body.responses = Some(responses.map(|r| self.per_particle(&r)));
+        Ok(())
     }
 
     /// A field of one value per unknown as one value per particle (zero where not an unknown).

@@ -4,6 +4,7 @@
 pub mod assembly;
 pub mod body_coupling;
 pub mod body_load;
+pub mod bordered_system;
 pub mod boundary_rows;
 mod pass_data;
 pub mod separation;
@@ -13,6 +14,7 @@ pub use pass_data::{BodyOutcome, PressureInputs, PressureOutcome, PreviousStep};
 
 use super::{Pass, PassTimings, StepContext};
 use crate::error::SimulationError;
+use crate::scene::{BodyCoupling as BodyCouplingChoice, BodyMotion};
 use assembly::{assemble_anchored, PoissonInputs};
 use body_coupling::{body_outcome, responses_due, BodyCoupling};
 use boundary_rows::BodyFrame;
@@ -130,6 +132,12 @@ fn poisson_inputs<'a>(
     }
 }
 
+/// Whether a free body's bordered solve finds p and a together in the body pass (no plain solve first).
+fn bordered_body(ctx: &StepContext, previous: &PreviousStep) -> bool {
+    ctx.numerics.body_coupling == BodyCouplingChoice::Bordered
+        && previous.body.is_some_and(|b| b.motion == BodyMotion::Free)
+}
+
 /// One assembly, solve and body load with the given pressures of `given`, warm-started from `warm`
 /// (one value per particle), and the particles that separate in it when `may_separate` looks for them
 /// (empty: this solve is the step's last).
@@ -160,6 +168,7 @@ fn solve_with_given(
     let known_linear = frame
         .as_ref()
         .map_or(Vector2::zeros(), |f| f.known_acceleration());
+    let bordered = bordered_body(ctx, &previous);
     let (solver, mut solution, mut iterations) = timings.time(Pass::PressureSolve, || {
         let rhs = system.right_hand_side(nf, ctx.rest_density, true, |w| {
             frame
@@ -180,7 +189,11 @@ fn solve_with_given(
             ctx.time,
             previous.last_iterations,
         );
-        let iterations = solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)?;
+        let iterations = if bordered {
+            0
+        } else {
+            solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)?
+        };
         Ok::<_, SimulationError>((solver, solution, iterations))
     })?;
     // Pressures back onto the particles.
@@ -218,7 +231,7 @@ fn solve_with_given(
     // Without stored responses (a free body's first step in the water) even a provisional solve
     // solves them: closing Newton's law without the added mass would be the explicit coupling.
     let stored = !previous.responses[0].is_empty();
-    let provisional = may_separate.is_some() && stored;
+    let provisional = !bordered && may_separate.is_some() && stored;
     let base = provisional.then(|| solution.clone());
     let mut body = timings.time(Pass::BodyLoad, || {
         body_outcome(
@@ -230,6 +243,12 @@ fn solve_with_given(
     })?;
     let mut pressure = pressure_of(&solution);
     let separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
+    if bordered && separating.is_empty() && due {
+        // The step's last solve: the responses for the added mass reported and the next steps.
+        timings.time(Pass::BodyLoad, || {
+            coupling.refresh_responses(&mut body, &mut iterations)
+        })?;
+    }
     if let Some(base) = base.filter(|_| separating.is_empty() && due) {
         // The step's last solve: close Newton's law again with fresh responses.
         solution = base;

@@ -7,6 +7,7 @@ use crate::solver::bicgstab;
 use crate::solver::block_ilu;
 use crate::solver::multigrid::MultigridSettings;
 use crate::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
+use crate::solver::sparse_matrix::SparseMatrix;
 use nalgebra::Vector2;
 use std::sync::OnceLock;
 
@@ -121,7 +122,18 @@ impl<'a> PressureSolver<'a> {
     /// first stored is kept. Both builds are the same bits, and neither waits on the other, so a
     /// thread of the pool that runs the other solve while it builds (rayon lets a waiting thread take
     /// queued work) cannot re-enter a build in progress.
-    fn preconditioner(&self) -> &Preconditioner {
+    /// The system's matrix.
+    pub fn matrix(&self) -> &SparseMatrix {
+        &self.system.matrix
+    }
+
+    /// The iterations a solve may take before it counts as not converged.
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations
+    }
+
+    /// The preconditioner (the multigrid by default), built on first use.
+    pub fn preconditioner(&self) -> &Preconditioner {
         if let Some(built) = self.preconditioner.get() {
             return built;
         }
