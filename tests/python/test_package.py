@@ -4,6 +4,7 @@ and docstrings, and its coupling classes against the example code they were move
 import importlib.util
 import json
 import os
+import re
 import subprocess
 import sys
 import zipfile
@@ -32,18 +33,25 @@ def wheel(tmp_path_factory, fmu_path) -> Path:
     return path
 
 
-def test_the_wheel_is_a_platform_wheel_named_by_version_and_tags_and_carries_the_fmu(wheel, fmu_path):
+def test_the_wheel_is_a_manylinux_wheel_named_by_version_and_tags_and_carries_the_fmu(wheel, fmu_path):
     version = plunge.__version__
-    assert wheel.name == f"plunge-{version}-py3-none-linux_x86_64.whl"
+    # manylinux_<glibc major>_<minor>, the policy auditwheel found: never linux_x86_64, which no index takes.
+    tag = re.fullmatch(rf"plunge-{re.escape(version)}-(py3-none-manylinux_2_\d+_x86_64)\.whl", wheel.name)
+    assert tag, f"{wheel.name}: not a manylinux wheel"
     cargo_version = next(line.split('"')[1] for line in (ROOT / "Cargo.toml").read_text().splitlines()
                          if line.startswith("version = "))
     assert version == cargo_version, "the package's version is the workspace's"
     with zipfile.ZipFile(wheel) as z:
         names = z.namelist()
-        assert "Root-Is-Purelib: false" in z.read(f"plunge-{version}.dist-info/WHEEL").decode()
+        info = z.read(f"plunge-{version}.dist-info/WHEEL").decode()
+        assert "Root-Is-Purelib: false" in info and f"Tag: {tag[1]}" in info.splitlines(), info
+        assert "linux_x86_64" not in info.replace("manylinux_", ""), info
         with zipfile.ZipFile(z.open("plunge/plunge.fmu")) as fmu:
             assert "binaries/linux64/plunge.so" in fmu.namelist()
             assert "modelDescription.xml" in fmu.namelist()
+            # The plain copy auditwheel inspected is the FMU's library, untouched by the repair.
+            assert z.read("plunge/_binaries/libplunge.so") == fmu.read("binaries/linux64/plunge.so")
+        assert z.read("plunge/plunge.fmu") == fmu_path.read_bytes(), "the FMU `plunge fmu` writes, as it is"
     assert {"plunge/__init__.py", "plunge/__main__.py", "plunge/sweep.py"} <= set(names)
 
 
