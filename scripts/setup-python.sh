@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Creates (or completes) the Python environment of the FMU tests: .venv at the repository root with
-# fmpy, pytest, numpy, fmu-manipulation-toolbox (fmutool), libcosimpy, matplotlib and, for the package's
+# fmpy, pytest, numpy, fmu-manipulation-toolbox (fmutool), libcosimpy, pythonfmu (a body FMU for the libcosim
+# test), matplotlib and, for the package's
 # sweeps, dask, distributed, pandas and pyarrow, pinned in scripts/requirements-python.txt. Idempotent: a
 # second run changes nothing and takes a few seconds. The package `plunge` itself (python/) is not
 # installed here: the examples and tests import it from the checkout (python/ on sys.path); its wheel is
@@ -26,7 +27,7 @@ fi
 "$venv/bin/python" - <<'PY'
 import importlib
 for name in ["fmpy", "pytest", "numpy", "fmu_manipulation_toolbox", "libcosimpy", "dask", "distributed",
-             "pandas", "pyarrow"]:
+             "pandas", "pyarrow", "pythonfmu"]:
     importlib.import_module(name)
 import fmpy, os
 headers = os.path.join(os.path.dirname(fmpy.__file__), "c-code", "fmi2Functions.h")
