@@ -18,7 +18,8 @@ Cases (every error computed from the runs' own outputs):
 - reference_drop: scenes/seed_rho500.toml to 1.5 s at dx 20 / 10 / 5 mm; the peak right-wall load and the
   peak run-up on the right wall against the series' own extrapolation by `plunge converge` (Celik et al.
   2008; a series that is not monotone has no extrapolation, and the chart then says so).
-The driven cylinder's Ca against potential flow is docs/validation.md's (scripts/convergence.py), not rerun.
+- driven_cylinder: the driven cylinder's Ca against linear potential flow from rest and its unexplained part, from
+  scripts/convergence.py's runs (out/convergence/results.json), not rerun here.
 
 Runs go to out/error_vs_time/<name>/, one at a time with --threads solver threads (default 2), each timed
 here (wall clock of the process, peak resident memory) and reused while record.json names the same binary.
@@ -238,10 +239,23 @@ def equal_error_ratio(series):
                 out.append(f"{label}, {error:.2f} mm in {wall:.1f} s: DualSPHysics would need {w_dsph:.0f} s "
                            f"(×{w_dsph / wall:.1f})")
     if not out:
+        # Every plunge point is more accurate than DualSPHysics' finest: read the chart the other way, at each
+        # DualSPHysics point, against the fastest plunge run at least as accurate (a bound: a coarser plunge
+        # run would reach that error sooner still).
+        bounds = []
+        for wall_d, error_d in sorted(dsph):
+            for label, points in fronts.items():
+                if label.startswith("DualSPHysics"):
+                    continue
+                faster = [w for w, e in points if e <= error_d]
+                if faster:
+                    w = min(faster)
+                    bounds.append(f"DualSPHysics {error_d:.1f} mm in {wall_d:.0f} s, {label} at most that error in "
+                                  f"{w:.1f} s (×{wall_d / w:.0f} or more)")
         best = min(e for _, e in dsph)
-        return [f"No plunge point lies within DualSPHysics' range of errors ({best:.2f} mm at its finest): "
-                "every plunge run here is more accurate than DualSPHysics' finest, so no equal-error ratio is read "
-                "off; the table gives the wall times.", ""]
+        return [f"Every plunge run here is more accurate than DualSPHysics' finest ({best:.2f} mm), so the two fronts "
+                "do not overlap and the wall-time ratio at equal error is a lower bound, read at DualSPHysics' points: "
+                + "; ".join(bounds) + ".", ""]
     return ["Wall time at equal error, DualSPHysics' front interpolated (log-log) at plunge's errors: "
             + "; ".join(out) + ".", ""]
 
@@ -324,34 +338,75 @@ def reference_drop(records, plt, plunge):
     return lines
 
 
+def driven(plt):
+    """The driven cylinder's Ca against linear potential flow from rest, and the part of the force the
+    added-mass-and-damping fit leaves unexplained, against wall time: scripts/convergence.py's runs
+    (out/convergence/results.json), not run here."""
+    path = ROOT / "out" / "convergence" / "results.json"
+    if not path.is_file():
+        return []
+    rows = json.loads(path.read_text()).get("driven", [])
+    if not rows:
+        return []
+    series, table = [], []
+    for k, (axis, f) in enumerate(sorted({(r["axis"], r["f"]) for r in rows})):
+        case = sorted((r for r in rows if r["axis"] == axis and r["f"] == f), key=lambda r: -r["dx"])
+        series.append((f"{axis}, {f:g} Hz: Ca against potential flow", [(r["wall_time_s"], r["transient_off"], f"{r['dx']:g}") for r in case], f"C{k}o-"))
+        series.append((f"{axis}, {f:g} Hz: unexplained part", [(r["wall_time_s"], r["worst"], f"{r['dx']:g}") for r in case], f"C{k}s--"))
+        for r in case:
+            table.append([f"{axis}, {f:g} Hz", f"{r['dx']:g}", r["particles"], r["steps"], f"{r['wall_time_s']:.1f} ‡",
+                          f"{100 * r['transient_off']:.1f} %", f"{r['worst']:.3f}"])
+    image = chart(plt, "driven_cylinder", series, "relative error",
+                  "Driven cylinder, 1 cm, periods 2–10: error against wall time (labels: dx in mm)")
+    return ["### The driven cylinder", "",
+            "Forced 1 cm along x or y at 2 or 3 Hz for 10 periods, from rest (scenes/driven_cylinder.toml): the largest "
+            "relative difference of Ca per period from linear potential flow from rest (scripts/potential_flow_transient.py), "
+            "and the largest share of the force the fit −Ca ρπr² a + B v + c leaves unexplained, periods 2–10 "
+            "(docs/validation.md has the plot of the force; the runs are scripts/convergence.py's).", "",
+            "case | dx [mm] | particles | steps | wall time [s] | Ca against potential flow | unexplained",
+            "--- | ---: | ---: | ---: | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in table), "",
+            f"![Driven cylinder: error against wall time]({image})", ""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--fresh", action="store_true")
     ap.add_argument("--plunge", type=Path, default=ROOT / "target" / "release" / "plunge")
     ap.add_argument("--dualsphysics", type=Path, default=ROOT / "out" / "dualsphysics")
-    ap.add_argument("--only", default="", help="cases to (re)run, comma-separated; the others from the cache")
+    ap.add_argument("--only", default="",
+                    help="runs to make here, comma-separated case names or run-name prefixes (e.g. "
+                         "greenhow_lin_dx5_cfl0.2); the others from the cache or adopted")
+    ap.add_argument("--runs-only", action="store_true", help="make the --only runs and write no report")
     args = ap.parse_args()
     binary = digest(args.plunge)
-    only = {c for c in args.only.split(",") if c}
+    prefixes = [c for c in args.only.split(",") if c]
+
+    def own(name):
+        return any(name.startswith(p) for p in prefixes)
     records = {}
     adopted = OUT / "adopted.json"
     known = json.loads(adopted.read_text()) if adopted.is_file() and not args.fresh else {}
     for case, runs in CASES.items():
         for name, scene, dx, sets in runs:
             cached = OUT / name / "record.json"
-            if only and case not in only and name in known:
-                records[name] = known[name]
-                continue
-            if only and case not in only and cached.is_file():
-                records[name] = json.loads(cached.read_text())
-                continue
+            if prefixes and not own(name):
+                if args.runs_only:
+                    continue
+                if name in known:
+                    records[name] = known[name]
+                    continue
+                if cached.is_file():
+                    records[name] = json.loads(cached.read_text())
+                    continue
             other = elsewhere(name)
-            if (not only or case not in only) and other and (other / "summary.json").is_file():
+            if not own(name) and other and (other / "summary.json").is_file():
                 records[name] = known[name] = adopt(name, other, "adopted")
                 continue
             records[name] = run(args.plunge, binary, name, scene, dx, sets, args.threads, args.fresh)
             known.pop(name, None)
+    if args.runs_only:
+        return 0
     OUT.mkdir(parents=True, exist_ok=True)
     adopted.write_text(json.dumps(known, indent=1) + "\n")
     plt = plotting()
@@ -366,8 +421,7 @@ def main():
              f"`{commit}`, {time.strftime('%Y-%m-%d')}; {args.threads} solver threads, one run at a time on the shared "
              "2-core machine). Each error is measured against what its case converges to; each chart is log-log, "
              "error against wall time, each point labelled with its dx; Courant 0.2 (the default) unless said. "
-             "The driven cylinder's added mass against potential flow is in docs/validation.md."
-             + (f" Wall times marked ‡ are those of the same runs made for docs/validation.md ({', '.join(origins)}: "
+             "" + (f"Wall times marked ‡ are those of the same runs made for docs/validation.md ({', '.join(origins)}: "
                 f"scripts/validation-runs.sh and scripts/convergence.py, commit `{made.get('commit', '?')}`, "
                 f"{made.get('threads', '?')} threads, one run at a time beside other work), adopted rather than run twice; "
                 "the solver's own wall time, without the process start." if origins else ""), ""]
@@ -375,6 +429,7 @@ def main():
     lines += still_tank(records, plt)
     lines += buoyancy(records, plt)
     lines += reference_drop(records, plt, args.plunge)
+    lines += driven(plt)
     replace_section(REPORT, TITLE, lines)
     print(f"wrote {REPORT}")
     return 0
