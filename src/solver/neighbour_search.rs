@@ -107,6 +107,9 @@ pub struct CellGrid {
     cell_start: Vec<usize>,
     /// Particle indices sorted by cell (stable: by index within a cell).
     sorted: Vec<u32>,
+    /// The particles' positions in the order of `sorted`: a query's candidates are then three
+    /// contiguous runs of memory instead of one gather per candidate.
+    sorted_positions: Vec<Vector2<f64>>,
 }
 
 impl CellGrid {
@@ -131,6 +134,7 @@ impl CellGrid {
             rows,
             cell_start: vec![0; columns * rows + 1],
             sorted: vec![0; positions.len()],
+            sorted_positions: Vec::new(),
         };
         let cells: Vec<usize> = positions.par_iter().map(|p| grid.cell_of(p)).collect();
         for &c in &cells {
@@ -144,6 +148,7 @@ impl CellGrid {
             grid.sorted[fill[c]] = i as u32;
             fill[c] += 1;
         }
+        grid.sorted_positions = grid.sorted.iter().map(|&i| positions[i as usize]).collect();
         grid
     }
 
@@ -160,9 +165,14 @@ impl CellGrid {
         cy * self.columns + cx
     }
 
-    /// Calls `visit(j)` for every particle j in the 3 × 3 cells around `p`, in a fixed order.
+    /// Calls `visit(j, xⱼ)` for every particle j in the 3 × 3 cells around `p`, in a fixed order (by
+    /// cell row, then cell, then index).
     #[inline]
-    pub fn for_each_candidate(&self, p: &Vector2<f64>, mut visit: impl FnMut(usize)) {
+    pub fn for_each_candidate(
+        &self,
+        p: &Vector2<f64>,
+        mut visit: impl FnMut(usize, &Vector2<f64>),
+    ) {
         let (cx, cy) = self.cell_coords(p);
         let y0 = cy.saturating_sub(1);
         let y1 = (cy + 1).min(self.rows - 1);
@@ -172,8 +182,9 @@ impl CellGrid {
             let row = y * self.columns;
             let start = self.cell_start[row + x0];
             let end = self.cell_start[row + x1 + 1];
-            for &j in &self.sorted[start..end] {
-                visit(j as usize);
+            let run = self.sorted[start..end].iter();
+            for (&j, x_j) in run.zip(&self.sorted_positions[start..end]) {
+                visit(j as usize, x_j);
             }
         }
     }
@@ -202,11 +213,11 @@ pub fn build_neighbour_lists(
             offsets.push(0);
             for i in lo..hi {
                 let xi = positions[i];
-                grid.for_each_candidate(&xi, |j| {
+                grid.for_each_candidate(&xi, |j, x_j| {
                     if j == i || !accept(j) {
                         return;
                     }
-                    let r_ij = xi - positions[j];
+                    let r_ij = xi - x_j;
                     let r_sq = r_ij.norm_squared();
                     if r_sq >= radius_sq {
                         return;

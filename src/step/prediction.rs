@@ -23,15 +23,19 @@ pub struct Repulsion {
     /// Index of the first body particle (the particle count without a body): pairs with a body
     /// particle act only with a free-surface particle in them, whatever `all_pairs` says.
     pub body_start: usize,
+    /// r₀² (1 + 10⁻⁹): a pair with r² above it has r > r₀ however r rounds.
+    range_squared_bound: f64,
 }
 
 impl Repulsion {
     pub fn new(settings: &FreeSurface, dx: f64, body_start: usize) -> Self {
         let k = settings.repulsion_stiffness;
         let zeta = settings.repulsion_damping;
+        let range = settings.repulsion_range * dx;
         Self {
             stiffness: k,
-            range: settings.repulsion_range * dx,
+            range,
+            range_squared_bound: range * range * (1.0 + 1e-9),
             damping_fluid: zeta * (2.0 * k).sqrt(),
             damping_boundary: zeta * 2.0 * k.sqrt(),
             all_pairs: settings.repulsion_pairs == RepulsionPairs::All,
@@ -44,8 +48,9 @@ impl Repulsion {
     }
 
     /// The repulsion on fluid particle `i` from its neighbour `nb`: (K(r₀ − r) − c (uᵢ − uⱼ)·e) e with
-    /// e = rᵢⱼ/r, on a pair closer than r₀ with a free-surface particle (or any, with `all_pairs`) (`free_surface` has one flag per
-    /// fluid particle; `velocity` covers all particles); `None` when it does not act.
+    /// e = rᵢⱼ/r, on a pair closer than r₀ with a free-surface particle (or any, with `all_pairs`)
+    /// (`free_surface` has one flag per fluid particle; `velocity` covers all particles); `None` when it
+    /// does not act.
     #[inline]
     pub fn push(
         &self,
@@ -54,23 +59,49 @@ impl Repulsion {
         free_surface: &[bool],
         i: usize,
     ) -> Option<Vector2<f64>> {
-        let j = nb.j as usize;
-        let nf = free_surface.len();
-        let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
-        if !(self.is_on() && (surface_pair || (self.all_pairs && j < self.body_start))) {
+        if !self.is_on() {
             return None;
         }
-        let r = nb.r_ij().norm();
+        let r_ij = nb.r_ij();
+        let j = nb.j as usize;
+        self.push_on_pair(r_ij, r_ij.norm_squared(), j, free_surface, i, || {
+            velocity[i] - velocity[j]
+        })
+    }
+
+    /// [`Self::push`] of a pair at rᵢⱼ = `r_ij` (|rᵢⱼ|² = `r_sq`) with uᵢ − uⱼ from `relative_velocity`,
+    /// for a repulsion that is on. Most pairs lie beyond r₀: they are turned away on r² alone, before
+    /// the square root, by a bound just above r₀² (so no pair with r < r₀ after rounding is lost, and
+    /// the pairs it keeps take exactly the test and arithmetic of r itself).
+    #[inline(always)]
+    pub fn push_on_pair(
+        &self,
+        r_ij: Vector2<f64>,
+        r_sq: f64,
+        j: usize,
+        free_surface: &[bool],
+        i: usize,
+        relative_velocity: impl FnOnce() -> Vector2<f64>,
+    ) -> Option<Vector2<f64>> {
+        if r_sq > self.range_squared_bound {
+            return None;
+        }
+        let nf = free_surface.len();
+        let surface_pair = free_surface[i] || (j < nf && free_surface[j]);
+        if !(surface_pair || (self.all_pairs && j < self.body_start)) {
+            return None;
+        }
+        let r = r_sq.sqrt();
         if !(r < self.range && r > 0.0) {
             return None;
         }
-        let e = nb.r_ij() / r;
+        let e = r_ij / r;
         let c = if j < nf {
             self.damping_fluid
         } else {
             self.damping_boundary
         };
-        let closing = (velocity[i] - velocity[j]).dot(&e);
+        let closing = relative_velocity().dot(&e);
         Some(e * (self.stiffness * (self.range - r) - c * closing))
     }
 }
@@ -131,31 +162,42 @@ pub fn predict_velocities(
     let with_body = body_start < n;
     let viscous_on = ctx.fluid_viscosity > 0.0;
     let g = ctx.gravity;
+    let repulsion_on = repulsion.is_on();
+    // 2 ν V, against a fluid and against a boundary particle: the leading factors of the viscous term,
+    // in the order the term multiplies them.
+    let viscous_factor_fluid = 2.0 * ctx.fluid_viscosity * ctx.volume;
+    let viscous_factor_boundary = 2.0 * ctx.viscosity * ctx.volume;
     let parts: Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)> = (0..nf)
         .into_par_iter()
         .map(|i| {
             let mut a = g;
             let mut viscous_body = Vector2::zeros();
             let mut contact_body = Vector2::zeros();
-            if viscous_on || repulsion.is_on() {
+            if viscous_on || repulsion_on {
+                let velocity_i = velocity[i];
                 for nb in neighbours.of(i) {
                     let j = nb.j as usize;
+                    let r_ij = nb.r_ij();
+                    let r_sq = r_ij.norm_squared();
+                    let relative = velocity_i - velocity[j];
                     if viscous_on {
-                        let r_sq = nb.r_ij().norm_squared();
-                        let pair_nu = if j < nf {
-                            ctx.fluid_viscosity
+                        let factor = if j < nf {
+                            viscous_factor_fluid
                         } else {
-                            ctx.viscosity
+                            viscous_factor_boundary
                         };
-                        let f =
-                            2.0 * pair_nu * ctx.volume * r_sq * nb.dw() / (r_sq + ctx.eta_squared);
-                        let term = (velocity[i] - velocity[j]) * f;
+                        let f = factor * r_sq * nb.dw() / (r_sq + ctx.eta_squared);
+                        let term = relative * f;
                         a += term;
                         if j >= body_start {
                             viscous_body += term;
                         }
                     }
-                    if let Some(push) = repulsion.push(nb, velocity, free_surface, i) {
+                    if !repulsion_on {
+                        continue;
+                    }
+                    let push = repulsion.push_on_pair(r_ij, r_sq, j, free_surface, i, || relative);
+                    if let Some(push) = push {
                         a += push;
                         if j >= body_start {
                             contact_body += push;
