@@ -7,7 +7,9 @@ use crate::{particle_picture, vtk_writer};
 use indicatif::ProgressBar;
 use plunge::scene::Run;
 use plunge::{Observables, Simulation};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 /// Output times k·Δ (computed, not summed, so they do not drift), ending exactly at t_end.
 pub fn output_times(t_end: f64, interval: f64) -> Vec<f64> {
@@ -145,6 +147,10 @@ pub fn step_through_outputs(
     outputs.render_pictures_up_to(sim, 0.0);
     let mut next = 1; // the next output time to write (times[0] = 0 is the initial row)
     let mut written = 1; // outputs before this one have had their snapshot decided
+                         // Without a terminal the bar is hidden: a line every PLAIN_PROGRESS_EVERY instead, so that a run in
+                         // the background (a log file, a script's pipe) shows how far it got and what holds its steps short.
+    let plain = !std::io::stderr().is_terminal();
+    let mut last_line = Instant::now();
     while next < times.len() {
         let step = if run.step_to_outputs {
             step_to_output(sim, times, &mut next, series)
@@ -172,9 +178,21 @@ pub fn step_through_outputs(
             sim.state().steps,
             sim.state().last_dt
         ));
+        if plain && last_line.elapsed() >= PLAIN_PROGRESS_EVERY {
+            last_line = Instant::now();
+            eprintln!(
+                "t = {t:.4}/{t_end:.4} s, {} steps, Δt = {:.2e} s, next step limited by {:?}",
+                sim.state().steps,
+                sim.state().last_dt,
+                sim.step_limit().1
+            );
+        }
     }
     None
 }
+
+/// Wall time between two progress lines when stderr is not a terminal.
+const PLAIN_PROGRESS_EVERY: Duration = Duration::from_secs(30);
 
 /// Advances to the next output time (sub-steps landing on it) and writes its row.
 fn step_to_output(
