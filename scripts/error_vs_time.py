@@ -385,6 +385,7 @@ def main():
     def own(name):
         return any(name.startswith(p) for p in prefixes)
     records = {}
+    missing = []
     adopted = OUT / "adopted.json"
     known = json.loads(adopted.read_text()) if adopted.is_file() and not args.fresh else {}
     for case, runs in CASES.items():
@@ -402,6 +403,10 @@ def main():
             other = elsewhere(name)
             if not own(name) and other and (other / "summary.json").is_file():
                 records[name] = known[name] = adopt(name, other, "adopted")
+                continue
+            if prefixes and not own(name):
+                # Named by no --only prefix and made by no other script: not run here (the report says so).
+                missing.append(name)
                 continue
             records[name] = run(args.plunge, binary, name, scene, dx, sets, args.threads, args.fresh)
             known.pop(name, None)
@@ -425,6 +430,9 @@ def main():
                 f"scripts/validation-runs.sh and scripts/convergence.py, commit `{made.get('commit', '?')}`, "
                 f"{made.get('threads', '?')} threads, one run at a time beside other work), adopted rather than run twice; "
                 "the solver's own wall time, without the process start." if origins else ""), ""]
+    if missing:
+        lines += ["Not run for this page (each listed with the command that would make it, "
+                  "`scripts/error_vs_time.py --only NAME`): " + ", ".join(f"`{m}`" for m in missing) + ".", ""]
     lines += greenhow_lin(records, plt, args.dualsphysics)
     lines += still_tank(records, plt)
     lines += buoyancy(records, plt)
