@@ -378,6 +378,8 @@ def main():
                     help="runs to make here, comma-separated case names or run-name prefixes (e.g. "
                          "greenhow_lin_dx5_cfl0.2); the others from the cache or adopted")
     ap.add_argument("--runs-only", action="store_true", help="make the --only runs and write no report")
+    ap.add_argument("--conditions", default="",
+                    help="a sentence on how the runs were made when not one at a time on a quiet machine")
     args = ap.parse_args()
     binary = digest(args.plunge)
     prefixes = [c for c in args.only.split(",") if c]
@@ -430,6 +432,8 @@ def main():
                 f"scripts/validation-runs.sh and scripts/convergence.py, commit `{made.get('commit', '?')}`, "
                 f"{made.get('threads', '?')} threads, one run at a time beside other work), adopted rather than run twice; "
                 "the solver's own wall time, without the process start." if origins else ""), ""]
+    if args.conditions:
+        lines += [args.conditions, ""]
     if missing:
         lines += ["Not run for this page (each listed with the command that would make it, "
                   "`scripts/error_vs_time.py --only NAME`): " + ", ".join(f"`{m}`" for m in missing) + ".", ""]
