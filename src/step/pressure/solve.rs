@@ -199,9 +199,13 @@ impl<'a> PressureSolver<'a> {
             }
             trial_iterations = report.iterations as u64;
         }
-        let report = bicgstab::solve(
-            &self.system.matrix,
-            self.preconditioner(),
+        // The preconditioner is built at its first application, not before the solve: a warm start
+        // that already meets the tolerance (still water's main solve, a held body's responses) returns
+        // after the residual check and pays no set-up. The arithmetic is that of `bicgstab::solve`.
+        let matrix = &self.system.matrix;
+        let report = bicgstab::solve_operator(
+            &|v, out| matrix.multiply(v, out),
+            &|r, z| self.preconditioner().apply(matrix, r, z),
             rhs,
             x,
             tolerance,
