@@ -1,6 +1,6 @@
 //! BiCGSTAB with a Jacobi preconditioner (van der Vorst 1992), for the non-symmetric pressure system.
 
-use super::parallel::dot;
+use super::parallel::{dot, MIN_TASK_LEN};
 use super::preconditioner::Preconditioner;
 use super::sparse_matrix::SparseMatrix;
 use rayon::prelude::*;
@@ -52,7 +52,10 @@ pub fn solve_operator(
     let scale = if b_norm > 0.0 { b_norm } else { 1.0 };
     let mut r = vec![0.0; n];
     a(x, &mut r);
-    r.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
+    r.par_iter_mut()
+        .with_min_len(MIN_TASK_LEN)
+        .zip(b)
+        .for_each(|(ri, bi)| *ri = bi - *ri);
     let residual = dot(&r, &r).sqrt() / scale;
     if residual <= tolerance || n == 0 {
         return SolveReport {
@@ -93,6 +96,7 @@ pub fn solve_operator(
         let beta = (rho_new / rho) * (alpha / omega);
         rho = rho_new;
         p.par_iter_mut()
+            .with_min_len(MIN_TASK_LEN)
             .zip(&r)
             .zip(&v)
             .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
@@ -112,11 +116,13 @@ pub fn solve_operator(
         alpha = rho / denominator;
         // s = r − αv, stored in r.
         r.par_iter_mut()
+            .with_min_len(MIN_TASK_LEN)
             .zip(&v)
             .for_each(|(ri, vi)| *ri -= alpha * vi);
         let s_norm = dot(&r, &r).sqrt() / scale;
         if s_norm <= tolerance {
             x.par_iter_mut()
+                .with_min_len(MIN_TASK_LEN)
                 .zip(&y)
                 .for_each(|(xi, yi)| *xi += alpha * yi);
             return SolveReport {
@@ -130,10 +136,12 @@ pub fn solve_operator(
         let tt = dot(&t, &t);
         omega = if tt > 0.0 { dot(&t, &r) / tt } else { 0.0 };
         x.par_iter_mut()
+            .with_min_len(MIN_TASK_LEN)
             .zip(&y)
             .zip(&z)
             .for_each(|((xi, yi), zi)| *xi += alpha * yi + omega * zi);
         r.par_iter_mut()
+            .with_min_len(MIN_TASK_LEN)
             .zip(&t)
             .for_each(|(ri, ti)| *ri -= omega * ti);
         let residual = dot(&r, &r).sqrt() / scale;

@@ -152,6 +152,34 @@ impl CellGrid {
         grid
     }
 
+    /// The same cells holding only the particles with index below `count`, in the same order (by cell,
+    /// then by index).
+    pub fn first_particles(&self, count: usize) -> Self {
+        let cells = self.columns * self.rows;
+        let mut cell_start = Vec::with_capacity(cells + 1);
+        let mut sorted = Vec::with_capacity(count);
+        let mut sorted_positions = Vec::with_capacity(count);
+        cell_start.push(0);
+        for c in 0..cells {
+            for k in self.cell_start[c]..self.cell_start[c + 1] {
+                if (self.sorted[k] as usize) < count {
+                    sorted.push(self.sorted[k]);
+                    sorted_positions.push(self.sorted_positions[k]);
+                }
+            }
+            cell_start.push(sorted.len());
+        }
+        Self {
+            origin: self.origin,
+            cell_size: self.cell_size,
+            columns: self.columns,
+            rows: self.rows,
+            cell_start,
+            sorted,
+            sorted_positions,
+        }
+    }
+
     #[inline]
     fn cell_coords(&self, p: &Vector2<f64>) -> (usize, usize) {
         let cx = ((p.x - self.origin.x) / self.cell_size).floor().max(0.0) as usize;

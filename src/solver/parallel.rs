@@ -9,6 +9,12 @@ use rayon::prelude::*;
 /// Chunk length of the ordered reductions.
 pub const CHUNK: usize = 1024;
 
+/// Fewest elements a task of an element-wise vector operation takes (rayon's `with_min_len`): a
+/// vector of a few thousand entries (the FMU's system at dx = 10 mm, a multigrid's coarse levels) is
+/// then updated on the calling thread, which takes ~2 µs, instead of being split into tasks whose
+/// hand-over to a sleeping thread of the pool costs more. The arithmetic per element is the same.
+pub const MIN_TASK_LEN: usize = 4096;
+
 /// Σᵢ f(i) for i in 0..n, bit-identical whatever the thread count.
 pub fn ordered_sum<F>(n: usize, f: F) -> f64
 where
@@ -17,6 +23,7 @@ where
     let chunks = n.div_ceil(CHUNK);
     let partial: Vec<f64> = (0..chunks)
         .into_par_iter()
+        .with_min_len(MIN_TASK_LEN / CHUNK)
         .map(|c| {
             let end = ((c + 1) * CHUNK).min(n);
             let mut s = 0.0;

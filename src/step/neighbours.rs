@@ -21,15 +21,13 @@ pub fn find_neighbours(
     fluid_count: usize,
 ) -> Neighbours {
     let grid = CellGrid::build(positions, kernels.search_radius());
+    // The boundary particles' queries look among the fluid only: the same cells holding the fluid
+    // particles alone give them the same candidates in the same order (by cell, then by index) without
+    // visiting the wall layers, most of a wall particle's candidates.
+    let fluid_grid = grid.first_particles(fluid_count);
     let n = positions.len();
     Neighbours {
         fluid: build_neighbour_lists(&grid, positions, 0..fluid_count, |_| true, kernels),
-        boundary: build_neighbour_lists(
-            &grid,
-            positions,
-            fluid_count..n,
-            |j| j < fluid_count,
-            kernels,
-        ),
+        boundary: build_neighbour_lists(&fluid_grid, positions, fluid_count..n, |_| true, kernels),
     }
 }
