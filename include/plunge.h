@@ -1,7 +1,7 @@
-/* plunge: the FMI 2.0 Co-Simulation functions of libplunge.so (model identifier `plunge`).
+/* plunge: the FMI 2.0 and FMI 3.0 Co-Simulation functions of libplunge.so (model identifier `plunge`).
  *
- * Include fmi2Functions.h before this header to have the compiler check these prototypes against the
- * standard's; included alone, the header defines the standard's types itself. */
+ * Include fmi2Functions.h and fmi3Functions.h before this header to have the compiler check these
+ * prototypes against the standard's; included alone, the header defines the standard's types itself. */
 
 #ifndef PLUNGE_H
 #define PLUNGE_H
@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdbool.h>
 #if !defined(fmi2TypesPlatform_h)
 typedef void *fmi2Component;
 typedef void *fmi2ComponentEnvironment;
@@ -40,6 +41,43 @@ typedef struct {
   const fmi2StepFinished stepFinished;
   const fmi2ComponentEnvironment componentEnvironment;
 } fmi2CallbackFunctions;
+#endif
+
+#if !defined(fmi3PlatformTypes_h)
+typedef void *fmi3Instance;
+typedef void *fmi3InstanceEnvironment;
+typedef void *fmi3FMUState;
+typedef uint32_t fmi3ValueReference;
+typedef float fmi3Float32;
+typedef double fmi3Float64;
+typedef int8_t fmi3Int8;
+typedef uint8_t fmi3UInt8;
+typedef int16_t fmi3Int16;
+typedef uint16_t fmi3UInt16;
+typedef int32_t fmi3Int32;
+typedef uint32_t fmi3UInt32;
+typedef int64_t fmi3Int64;
+typedef uint64_t fmi3UInt64;
+typedef bool fmi3Boolean;
+typedef char fmi3Char;
+typedef const fmi3Char *fmi3String;
+typedef uint8_t fmi3Byte;
+typedef const fmi3Byte *fmi3Binary;
+typedef bool fmi3Clock;
+#define fmi3True true
+#define fmi3False false
+#endif
+
+#if !defined(fmi3FunctionTypes_h)
+typedef enum { fmi3OK, fmi3Warning, fmi3Discard, fmi3Error, fmi3Fatal } fmi3Status;
+typedef enum { fmi3Independent, fmi3Constant, fmi3Fixed, fmi3Tunable, fmi3Discrete, fmi3Dependent } fmi3DependencyKind;
+typedef enum { fmi3IntervalNotYetKnown, fmi3IntervalUnchanged, fmi3IntervalChanged } fmi3IntervalQualifier;
+typedef void (*fmi3LogMessageCallback)(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
+typedef void (*fmi3ClockUpdateCallback)(fmi3InstanceEnvironment);
+typedef void (*fmi3IntermediateUpdateCallback)(fmi3InstanceEnvironment, fmi3Float64, fmi3Boolean, fmi3Boolean,
+                                               fmi3Boolean, fmi3Boolean, fmi3Boolean *, fmi3Float64 *);
+typedef void (*fmi3LockPreemptionCallback)(void);
+typedef void (*fmi3UnlockPreemptionCallback)(void);
 #endif
 
 
@@ -164,6 +202,612 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, fmi2StatusKind s, fmi2Boolean *
 // # Safety
 // `c` must be NULL or a live instance.
 fmi2Status fmi2GetStringStatus(fmi2Component c, fmi2StatusKind s, fmi2String *value);
+
+// No Float32 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetFloat32(fmi3Instance instance,
+                          const fmi3ValueReference *vr,
+                          size_t nvr,
+                          fmi3Float32 *values,
+                          size_t nValues);
+
+// No Float32 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetFloat32(fmi3Instance instance,
+                          const fmi3ValueReference *vr,
+                          size_t nvr,
+                          const fmi3Float32 *values,
+                          size_t nValues);
+
+// No Int8 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetInt8(fmi3Instance instance,
+                       const fmi3ValueReference *vr,
+                       size_t nvr,
+                       fmi3Int8 *values,
+                       size_t nValues);
+
+// No Int8 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetInt8(fmi3Instance instance,
+                       const fmi3ValueReference *vr,
+                       size_t nvr,
+                       const fmi3Int8 *values,
+                       size_t nValues);
+
+// No UInt8 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetUInt8(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        fmi3UInt8 *values,
+                        size_t nValues);
+
+// No UInt8 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetUInt8(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        const fmi3UInt8 *values,
+                        size_t nValues);
+
+// No Int16 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetInt16(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        fmi3Int16 *values,
+                        size_t nValues);
+
+// No Int16 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetInt16(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        const fmi3Int16 *values,
+                        size_t nValues);
+
+// No UInt16 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetUInt16(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         fmi3UInt16 *values,
+                         size_t nValues);
+
+// No UInt16 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetUInt16(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         const fmi3UInt16 *values,
+                         size_t nValues);
+
+// No UInt32 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetUInt32(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         fmi3UInt32 *values,
+                         size_t nValues);
+
+// No UInt32 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetUInt32(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         const fmi3UInt32 *values,
+                         size_t nValues);
+
+// No Int64 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetInt64(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        fmi3Int64 *values,
+                        size_t nValues);
+
+// No Int64 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetInt64(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        const fmi3Int64 *values,
+                        size_t nValues);
+
+// No UInt64 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetUInt64(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         fmi3UInt64 *values,
+                         size_t nValues);
+
+// No UInt64 variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetUInt64(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         const fmi3UInt64 *values,
+                         size_t nValues);
+
+// No Binary variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3GetBinary(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         size_t *valueSizes,
+                         fmi3Binary *values,
+                         size_t nValues);
+
+// No Binary variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` must point to `nvr` value references.
+fmi3Status fmi3SetBinary(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         const size_t *valueSizes,
+                         const fmi3Binary *values,
+                         size_t nValues);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3GetClock(fmi3Instance instance,
+                        const fmi3ValueReference *valueReferences,
+                        size_t nValueReferences,
+                        fmi3Clock *values);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3SetClock(fmi3Instance instance,
+                        const fmi3ValueReference *valueReferences,
+                        size_t nValueReferences,
+                        const fmi3Clock *values);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3GetIntervalDecimal(fmi3Instance instance,
+                                  const fmi3ValueReference *valueReferences,
+                                  size_t nValueReferences,
+                                  fmi3Float64 *intervals,
+                                  fmi3IntervalQualifier *qualifiers);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3GetIntervalFraction(fmi3Instance instance,
+                                   const fmi3ValueReference *valueReferences,
+                                   size_t nValueReferences,
+                                   fmi3UInt64 *counters,
+                                   fmi3UInt64 *resolutions,
+                                   fmi3IntervalQualifier *qualifiers);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3GetShiftDecimal(fmi3Instance instance,
+                               const fmi3ValueReference *valueReferences,
+                               size_t nValueReferences,
+                               fmi3Float64 *shifts);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3GetShiftFraction(fmi3Instance instance,
+                                const fmi3ValueReference *valueReferences,
+                                size_t nValueReferences,
+                                fmi3UInt64 *counters,
+                                fmi3UInt64 *resolutions);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3SetIntervalDecimal(fmi3Instance instance,
+                                  const fmi3ValueReference *valueReferences,
+                                  size_t nValueReferences,
+                                  const fmi3Float64 *intervals);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3SetIntervalFraction(fmi3Instance instance,
+                                   const fmi3ValueReference *valueReferences,
+                                   size_t nValueReferences,
+                                   const fmi3UInt64 *counters,
+                                   const fmi3UInt64 *resolutions);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3SetShiftDecimal(fmi3Instance instance,
+                               const fmi3ValueReference *valueReferences,
+                               size_t nValueReferences,
+                               const fmi3Float64 *shifts);
+
+// No clocks: logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3SetShiftFraction(fmi3Instance instance,
+                                const fmi3ValueReference *valueReferences,
+                                size_t nValueReferences,
+                                const fmi3UInt64 *counters,
+                                const fmi3UInt64 *resolutions);
+
+// Scheduled Execution only (refused at instantiation): logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3ActivateModelPartition(fmi3Instance instance,
+                                      fmi3ValueReference clockReference,
+                                      fmi3Float64 activationTime);
+
+// # Safety
+// `instance` must be NULL or a live instance; `nDependencies` must be NULL or writable.
+fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance,
+                                               fmi3ValueReference valueReference,
+                                               size_t *nDependencies);
+
+// Writes the `nDependencies` inputs `dependent` depends on (every variable is a scalar: element
+// indices 0).
+//
+// # Safety
+// `instance` must be NULL or a live instance; the four arrays must hold `nDependencies` elements.
+fmi3Status fmi3GetVariableDependencies(fmi3Instance instance,
+                                       fmi3ValueReference dependent,
+                                       size_t *elementIndicesOfDependent,
+                                       fmi3ValueReference *independents,
+                                       size_t *elementIndicesOfIndependents,
+                                       fmi3DependencyKind *dependencyKinds,
+                                       size_t nDependencies);
+
+// sensitivity = J seed, J_ij = ∂unknown_i/∂known_j (the force outputs by body.ax, body.ay: −M).
+//
+// # Safety
+// `instance` must be NULL or a live instance; each array must hold its count's elements.
+fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance,
+                                        const fmi3ValueReference *unknowns,
+                                        size_t nUnknowns,
+                                        const fmi3ValueReference *knowns,
+                                        size_t nKnowns,
+                                        const fmi3Float64 *seed,
+                                        size_t nSeed,
+                                        fmi3Float64 *sensitivity,
+                                        size_t nSensitivity);
+
+// sensitivity = Jᵀ seed, the seed over the unknowns, the sensitivity over the knowns.
+//
+// # Safety
+// `instance` must be NULL or a live instance; each array must hold its count's elements.
+fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance,
+                                    const fmi3ValueReference *unknowns,
+                                    size_t nUnknowns,
+                                    const fmi3ValueReference *knowns,
+                                    size_t nKnowns,
+                                    const fmi3Float64 *seed,
+                                    size_t nSeed,
+                                    fmi3Float64 *sensitivity,
+                                    size_t nSensitivity);
+
+// Not provided (`maxOutputDerivativeOrder = 0`): logged, `fmi3Error`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; no array is read or written.
+fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance,
+                                    const fmi3ValueReference *valueReferences,
+                                    size_t nValueReferences,
+                                    const fmi3Int32 *orders,
+                                    fmi3Float64 *values,
+                                    size_t nValues);
+
+// Advances from `currentCommunicationPoint` (where the last step ended, or where an early return left
+// the instance) by `communicationStepSize` (> 0), sub-stepping internally. It lands on the end unless it
+// returns early (see the module's description). This FMU has no events and never asks to terminate:
+// `*eventHandlingNeeded` and `*terminateSimulation` are false.
+//
+// # Safety
+// `instance` must be NULL or a live instance; the four out-pointers must be NULL or writable.
+fmi3Status fmi3DoStep(fmi3Instance instance,
+                      fmi3Float64 currentCommunicationPoint,
+                      fmi3Float64 communicationStepSize,
+                      fmi3Boolean noSetFmuStatePriorToCurrentPoint,
+                      fmi3Boolean *eventHandlingNeeded,
+                      fmi3Boolean *terminateSimulation,
+                      fmi3Boolean *earlyReturn,
+                      fmi3Float64 *lastSuccessfulTime);
+
+// Saves the instance's state into `*FMUState` (a new state if NULL, else the one given).
+//
+// # Safety
+// `instance` must be NULL or a live instance; `state` must be NULL or point to a writable `fmi3FMUState`.
+fmi3Status fmi3GetFMUState(fmi3Instance instance,
+                           fmi3FMUState *state);
+
+// Restores a state saved by this instance; works from the error state too.
+//
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state);
+
+// Frees `*FMUState` and sets it to NULL; a NULL `*FMUState` is a no-op.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `state` must be NULL or point to a writable `fmi3FMUState`.
+fmi3Status fmi3FreeFMUState(fmi3Instance instance,
+                            fmi3FMUState *state);
+
+// The number of bytes `fmi3SerializeFMUState` writes for `state`.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `size` must be NULL or point to a writable `size_t`.
+fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState state, size_t *size);
+
+// Writes the byte form of `state` into `serializedState` (at least `fmi3SerializedFMUStateSize` bytes).
+//
+// # Safety
+// `instance` must be NULL or a live instance; `serialized_state` must point to `size` writable bytes.
+fmi3Status fmi3SerializeFMUState(fmi3Instance instance,
+                                 fmi3FMUState state,
+                                 fmi3Byte *serializedState,
+                                 size_t size);
+
+// Reads a serialized state into a new `*FMUState` of this instance (restore it with `fmi3SetFMUState`).
+// Bytes that are not a complete, unaltered state of this FMU are refused with a message.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `serialized_state` must point to `size` readable bytes;
+// `state` must be NULL or point to a writable `fmi3FMUState`.
+fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
+                                   const fmi3Byte *serializedState,
+                                   size_t size,
+                                   fmi3FMUState *state);
+
+// Creates a Co-Simulation instance, or returns NULL after logging why (wrong token, `eventModeUsed`,
+// missing name). The strings are copied; none of the arguments need outlive the call except the
+// callbacks and `instanceEnvironment`, which the importer keeps valid until `fmi3FreeInstance`.
+//
+// # Safety
+// The strings must be NULL or NUL-terminated; `requiredIntermediateVariables` must point to
+// `nRequiredIntermediateVariables` value references; the callbacks must be NULL or have the standard's
+// signatures.
+fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName,
+                                         fmi3String instantiationToken,
+                                         fmi3String resourcePath,
+                                         fmi3Boolean visible,
+                                         fmi3Boolean loggingOn,
+                                         fmi3Boolean eventModeUsed,
+                                         fmi3Boolean earlyReturnAllowed,
+                                         const fmi3ValueReference *requiredIntermediateVariables,
+                                         size_t nRequiredIntermediateVariables,
+                                         fmi3InstanceEnvironment instanceEnvironment,
+                                         fmi3LogMessageCallback logMessage,
+                                         fmi3IntermediateUpdateCallback intermediateUpdate);
+
+// Refused: Co-Simulation only. Logs the reason and returns NULL.
+//
+// # Safety
+// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or the standard's callback.
+fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName,
+                                          fmi3String instantiationToken,
+                                          fmi3String resourcePath,
+                                          fmi3Boolean visible,
+                                          fmi3Boolean loggingOn,
+                                          fmi3InstanceEnvironment instanceEnvironment,
+                                          fmi3LogMessageCallback logMessage);
+
+// Refused: Co-Simulation only. Logs the reason and returns NULL.
+//
+// # Safety
+// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or the standard's callback.
+fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName,
+                                               fmi3String instantiationToken,
+                                               fmi3String resourcePath,
+                                               fmi3Boolean visible,
+                                               fmi3Boolean loggingOn,
+                                               fmi3InstanceEnvironment instanceEnvironment,
+                                               fmi3LogMessageCallback logMessage,
+                                               fmi3ClockUpdateCallback clockUpdate,
+                                               fmi3LockPreemptionCallback lockPreemption,
+                                               fmi3UnlockPreemptionCallback unlockPreemption);
+
+// `"3.0"`.
+const char *fmi3GetVersion(void);
+
+// Switches log categories on or off: all of them when `nCategories` is 0, else the ones named.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `categories` must point to `nCategories` C strings.
+fmi3Status fmi3SetDebugLogging(fmi3Instance instance,
+                               fmi3Boolean loggingOn,
+                               size_t nCategories,
+                               const fmi3String *categories);
+
+// Frees the instance, its simulation (joining its threads) and its saved states. NULL is ignored.
+//
+// # Safety
+// `instance` must be NULL or a live instance not yet freed; it must not be used afterwards.
+void fmi3FreeInstance(fmi3Instance instance);
+
+// Records the start time (the solver's t = 0) and the optional stop time (the tolerance is not used),
+// and enters Initialization Mode.
+//
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
+                                       fmi3Boolean toleranceDefined,
+                                       fmi3Float64 tolerance,
+                                       fmi3Float64 startTime,
+                                       fmi3Boolean stopTimeDefined,
+                                       fmi3Float64 stopTime);
+
+// Builds the scene from the parameters and lays out the fluid around the body where the inputs put it;
+// the instance is then in Step Mode.
+//
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3ExitInitializationMode(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3Terminate(fmi3Instance instance);
+
+// Back to the instantiated state with the start values; saved FMU states stay valid.
+//
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3Reset(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3EnterEventMode(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3EnterStepMode(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance; the out-pointers are not written.
+fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance,
+                                    fmi3Boolean *discreteStatesNeedUpdate,
+                                    fmi3Boolean *terminateSimulation,
+                                    fmi3Boolean *nominalsOfContinuousStatesChanged,
+                                    fmi3Boolean *valuesOfContinuousStatesChanged,
+                                    fmi3Boolean *nextEventTimeDefined,
+                                    fmi3Float64 *nextEventTime);
+
+// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`).
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3GetFloat64(fmi3Instance instance,
+                          const fmi3ValueReference *vr,
+                          size_t nvr,
+                          fmi3Float64 *values,
+                          size_t nValues);
+
+// Sets parameters (before initialization ends) and inputs. A non-finite value is refused.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3SetFloat64(fmi3Instance instance,
+                          const fmi3ValueReference *vr,
+                          size_t nvr,
+                          const fmi3Float64 *values,
+                          size_t nValues);
+
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3GetInt32(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        fmi3Int32 *values,
+                        size_t nValues);
+
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3SetInt32(fmi3Instance instance,
+                        const fmi3ValueReference *vr,
+                        size_t nvr,
+                        const fmi3Int32 *values,
+                        size_t nValues);
+
+// There are no Boolean variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3GetBoolean(fmi3Instance instance,
+                          const fmi3ValueReference *vr,
+                          size_t nvr,
+                          fmi3Boolean *values,
+                          size_t nValues);
+
+// There are no Boolean variables: any value reference is an error.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3SetBoolean(fmi3Instance instance,
+                          const fmi3ValueReference *vr,
+                          size_t nvr,
+                          const fmi3Boolean *values,
+                          size_t nValues);
+
+// The strings stay valid until the next call on this instance.
+//
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
+fmi3Status fmi3GetString(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         fmi3String *values,
+                         size_t nValues);
+
+// # Safety
+// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements,
+// each string NUL-terminated.
+fmi3Status fmi3SetString(fmi3Instance instance,
+                         const fmi3ValueReference *vr,
+                         size_t nvr,
+                         const fmi3String *values,
+                         size_t nValues);
 
 // Saves the instance's state into `*state` (a new state if `*state` is NULL, else the one given).
 //

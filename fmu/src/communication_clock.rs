@@ -88,6 +88,13 @@ impl CommunicationClock {
         self.steps += 1;
         self.last_step_size = h;
     }
+
+    /// Records a step from `t` that ended early at `end` (FMI 3's early return): the next one starts there.
+    pub fn complete_at(&mut self, t: f64, end: f64) {
+        self.time = end;
+        self.steps += 1;
+        self.last_step_size = end - t;
+    }
 }
 
 #[cfg(test)]

@@ -97,6 +97,28 @@ pub fn directional_derivative(
     Ok(())
 }
 
+/// FMI 3's adjoint derivative: sensitivity = Jᵀ seed, the seed over the unknowns and the sensitivity
+/// over the knowns, from the same Jacobian as [`directional_derivative`] (one column per known).
+pub fn adjoint_derivative(
+    m: [[f64; 2]; 2],
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    sensitivity: &mut [f64],
+) -> Result<(), FmuError> {
+    if let Some(bad) = seed.iter().find(|s| !s.is_finite()) {
+        return Err(FmuError::unsupported(format!(
+            "a seed is {bad}, not a finite number"
+        )));
+    }
+    let mut column = vec![0.0; unknowns.len()];
+    for (k, out) in sensitivity.iter_mut().enumerate() {
+        directional_derivative(m, unknowns, &knowns[k..=k], &[1.0], &mut column)?;
+        *out = column.iter().zip(seed).map(|(j, s)| j * s).sum();
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,6 +137,15 @@ mod tests {
         let knowns = [Var::BodyAx, Var::BodyAy].map(Var::value_reference);
         directional_derivative(M, &unknowns[..2], &knowns, &[1.0, 1.0], &mut out[..2]).unwrap();
         assert_eq!(out[..2], [-9.5, -12.25]);
+    }
+
+    #[test]
+    fn the_adjoint_is_the_transposed_jacobian() {
+        let unknowns = [Var::ForceX, Var::ForceY].map(Var::value_reference);
+        let knowns = [Var::BodyAx, Var::BodyAy].map(Var::value_reference);
+        let mut out = [f64::NAN; 2];
+        adjoint_derivative(M, &unknowns, &knowns, &[1.0, 2.0], &mut out).unwrap();
+        assert_eq!(out, [-(9.0 + 2.0 * 0.25), -(0.5 + 2.0 * 12.0)]);
     }
 
     #[test]

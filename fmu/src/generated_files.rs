@@ -3,6 +3,7 @@
 
 use crate::documentation::documentation_html;
 use crate::model_description::model_description_xml;
+use crate::model_description_fmi3::model_description_fmi3_xml;
 use std::path::{Path, PathBuf};
 
 fn workspace_root() -> PathBuf {
@@ -41,5 +42,13 @@ fn checked_in_documentation_is_current() {
     check_or_regenerate(
         "modelDescription/documentation/index.html",
         &documentation_html(),
+    );
+}
+
+#[test]
+fn checked_in_fmi3_model_description_is_current() {
+    check_or_regenerate(
+        "modelDescription/fmi3/modelDescription.xml",
+        &model_description_fmi3_xml(),
     );
 }

@@ -19,6 +19,9 @@ use std::collections::BTreeMap;
 use std::ffi::{c_void, CString};
 use std::path::PathBuf;
 
+mod fmi3_step;
+pub use fmi3_step::{ContactWatcher, Fmi3Options, Fmi3Step, Fmi3StepOutcome};
+
 /// The simulation of an initialized instance and the pool its measurements run in.
 struct Running {
     simulation: Simulation,
@@ -42,6 +45,8 @@ pub struct Instance {
     serialized: Option<(usize, Vec<u8>)>,
     /// The string last returned by `fmi2GetString` stays valid until the next call.
     pub string_results: Vec<CString>,
+    /// What an FMI 3 importer asked for at instantiation (`None` for an FMI 2 instance).
+    pub fmi3: Option<Fmi3Options>,
 }
 
 impl Instance {
@@ -58,6 +63,11 @@ impl Instance {
             Some(uri) => resource_folder(uri),
             None => Err("fmi2Instantiate was given no resource location".to_string()),
         };
+        Self::with_logger(logger, resources)
+    }
+
+    /// A new instance in the `instantiated` state with this logger and resources folder.
+    fn with_logger(logger: Logger, resources: Result<PathBuf, String>) -> Instance {
         Instance {
             logger,
             state: MachineState::Instantiated,
@@ -70,6 +80,7 @@ impl Instance {
             snapshot_counter: 0,
             serialized: None,
             string_results: Vec::new(),
+            fmi3: None,
         }
     }
 
@@ -163,18 +174,23 @@ impl Instance {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> Result<(), FmuError> {
+        let m = self.added_mass_matrix()?;
+        crate::directional_derivative::directional_derivative(
+            m, unknowns, knowns, dv_known, dv_unknown,
+        )
+    }
+
+    /// The added-mass matrix the directional derivatives come from.
+    fn added_mass_matrix(&self) -> Result<[[f64; 2]; 2], FmuError> {
         let running = self.running.as_ref().ok_or_else(|| {
             FmuError::unsupported(
                 "the directional derivatives exist once the fluid is laid out: after fmi2ExitInitializationMode",
             )
         })?;
-        let m = running
+        Ok(running
             .simulation
             .body()
-            .map_or([[0.0; 2]; 2], |b| b.added_mass);
-        crate::directional_derivative::directional_derivative(
-            m, unknowns, knowns, dv_known, dv_unknown,
-        )
+            .map_or([[0.0; 2]; 2], |b| b.added_mass))
     }
 
     pub fn get_integer(&self, vr: u32) -> Result<i32, FmuError> {
@@ -321,6 +337,19 @@ impl Instance {
     /// One communication step from `t` to `t + h`. Returns `Warning` (after logging it) if the position
     /// input jumped away from where the body's trajectory ended.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, FmuError> {
+        let (status, target) = self.prepare_step(t, h)?;
+        let running = self
+            .running
+            .as_mut()
+            .expect("step complete implies a simulation");
+        let report = running.simulation.advance_to(target)?;
+        self.finish_step(t, h, report, None);
+        Ok(status)
+    }
+
+    /// The checks and the inputs of a step from `t` to `t + h`: its status so far (`Warning` after a
+    /// jump) and the solver time it ends at.
+    fn prepare_step(&mut self, t: f64, h: f64) -> Result<(Status, f64), FmuError> {
         self.clock.check_step(t, h)?;
         let position = self.input_position();
         let velocity = self.input_velocity();
@@ -344,6 +373,11 @@ impl Instance {
         self.lay_out_again_if_moved_before_the_first_step()?;
         let tolerance = self.store.real(Var::JumpTolerance);
         let target = self.clock.solver_time_at_end(t, h);
+        let do_step = if self.fmi3.is_some() {
+            "fmi3DoStep"
+        } else {
+            "fmi2DoStep"
+        };
         let running = self
             .running
             .as_mut()
@@ -355,7 +389,7 @@ impl Instance {
         let jump = (position - body.center).norm();
         if jump > tolerance * dx {
             self.logger.warning(&format!(
-                "fmi2DoStep at t = {t} s: body position input ({}, {}) m is {jump:.3e} m away from where its \
+                "{do_step} at t = {t} s: body position input ({}, {}) m is {jump:.3e} m away from where its \
                  trajectory ended ({}, {}) m, more than {tolerance} dx = {:.3e} m; the body jumps there",
                 position.x,
                 position.y,
@@ -367,11 +401,25 @@ impl Instance {
         }
         simulation.set_prescribed_kinematics(position, velocity, acceleration)?;
         check_substep_budget(simulation, target, h)?;
+        Ok((status, target))
+    }
+
+    /// Publishes the outputs of a completed step from `t` (of length `h`, or ended early at master time
+    /// `early_end`) and advances the clock.
+    fn finish_step(&mut self, t: f64, h: f64, report: AdvanceReport, early_end: Option<f64>) {
         let force_before = Vector2::new(self.store.real(Var::ForceX), self.store.real(Var::ForceY));
-        let report = simulation.advance_to(target)?;
-        let observables = running.simulation.observables();
-        self.publish_outputs(&observables, report, Some((force_before, h)));
-        self.clock.complete(t, h);
+        let length = early_end.map_or(h, |end| end - t);
+        let observables = self
+            .running
+            .as_ref()
+            .expect("step complete implies a simulation")
+            .simulation
+            .observables();
+        self.publish_outputs(&observables, report, Some((force_before, length)));
+        match early_end {
+            None => self.clock.complete(t, h),
+            Some(end) => self.clock.complete_at(t, end),
+        }
         if self.logger.is_enabled(LogCategory::Step) {
             self.logger.log(
                 Status::Ok,
@@ -387,7 +435,6 @@ impl Instance {
                 ),
             );
         }
-        Ok(status)
     }
 
     /// Writes every output from the measurements; `step` is the force at the step's start and its length.

@@ -1,12 +1,23 @@
 //! Messages to the importer through its `logger` callback, filtered by log category.
 
 use crate::fmi2_types::{CallbackFunctions, Status};
+use crate::fmi3_types::{fmi3InstanceEnvironment, Fmi3Status, LogMessageCallback};
 use crate::variables::LogCategory;
 use std::ffi::CString;
 
+/// Where messages go: FMI 2's variadic logger with the instance name, or FMI 3's `logMessage`.
+#[derive(Clone, Copy)]
+enum Sink {
+    Fmi2(CallbackFunctions),
+    Fmi3 {
+        log_message: LogMessageCallback,
+        environment: fmi3InstanceEnvironment,
+    },
+}
+
 /// The importer's callbacks (copied at instantiation) and which categories are switched on.
 pub struct Logger {
-    callbacks: CallbackFunctions,
+    sink: Sink,
     instance_name: CString,
     enabled: [bool; LogCategory::ALL.len()],
 }
@@ -19,8 +30,26 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// Warnings and errors are on from the start; the debug categories follow `logging_on`.
     pub fn new(callbacks: CallbackFunctions, instance_name: &str, logging_on: bool) -> Logger {
+        Self::with_sink(Sink::Fmi2(callbacks), instance_name, logging_on)
+    }
+
+    /// The same for an FMI 3 instance: messages go to `logMessage` (if not NULL) with `environment`.
+    pub fn fmi3(
+        log_message: LogMessageCallback,
+        environment: fmi3InstanceEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Logger {
+        let sink = Sink::Fmi3 {
+            log_message,
+            environment,
+        };
+        Self::with_sink(sink, instance_name, logging_on)
+    }
+
+    fn with_sink(sink: Sink, instance_name: &str, logging_on: bool) -> Logger {
         let mut logger = Logger {
-            callbacks,
+            sink,
             instance_name: to_c_string(instance_name),
             enabled: [false; LogCategory::ALL.len()],
         };
@@ -54,23 +83,47 @@ impl Logger {
         if !self.is_enabled(category) && status != Status::Error {
             return;
         }
-        let Some(logger) = self.callbacks.logger else {
-            return;
-        };
         let message = to_c_string(message);
         let category = to_c_string(category.name());
-        // SAFETY: `logger` is the importer's non-NULL callback, valid for the instance's lifetime (FMI 2.0,
-        // 2.1.5). Every string is a NUL-terminated CString alive across the call, and the format "%s" with
-        // exactly one `char*` argument keeps a '%' in the message from being read as a conversion.
-        unsafe {
-            logger(
-                self.callbacks.component_environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
+        match self.sink {
+            Sink::Fmi2(callbacks) => {
+                let Some(logger) = callbacks.logger else {
+                    return;
+                };
+                // SAFETY: `logger` is the importer's non-NULL callback, valid for the instance's lifetime
+                // (FMI 2.0, 2.1.5). Every string is a NUL-terminated CString alive across the call, and the
+                // format "%s" with exactly one `char*` argument keeps a '%' in the message from being read
+                // as a conversion.
+                unsafe {
+                    logger(
+                        callbacks.component_environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3 {
+                log_message: Some(log_message),
+                environment,
+            } => {
+                // SAFETY: `log_message` is the importer's non-NULL callback with the signature of
+                // fmi3LogMessageCallback, valid for the instance's lifetime (FMI 3.0, 2.3.1); both strings
+                // are NUL-terminated CStrings alive across the call (FMI 3 messages are not formats).
+                unsafe {
+                    log_message(
+                        environment,
+                        Fmi3Status::from(status),
+                        category.as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3 {
+                log_message: None, ..
+            } => {}
         }
     }
 

@@ -21,7 +21,7 @@ pub fn guid() -> String {
     guid_of(&xml_with_guid(GUID_PLACEHOLDER))
 }
 
-fn guid_of(text: &str) -> String {
+pub(crate) fn guid_of(text: &str) -> String {
     let h = fnv1a_128(text.as_bytes());
     let hex = format!("{h:032x}");
     format!(
@@ -86,34 +86,8 @@ fn xml_with_guid(guid: &str) -> String {
     )
     .unwrap();
 
-    x.push_str("  <UnitDefinitions>\n");
-    for u in UNITS {
-        let mut exponents = String::new();
-        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
-            if e != 0 {
-                write!(exponents, " {name}=\"{e}\"").unwrap();
-            }
-        }
-        writeln!(
-            x,
-            "    <Unit name=\"{}\">\n      <BaseUnit{exponents}/>\n    </Unit>",
-            xml_escape(u.name)
-        )
-        .unwrap();
-    }
-    x.push_str("  </UnitDefinitions>\n");
-
-    x.push_str("  <LogCategories>\n");
-    for c in LogCategory::ALL {
-        writeln!(
-            x,
-            "    <Category name=\"{}\" description=\"{}\"/>",
-            c.name(),
-            xml_escape(c.description())
-        )
-        .unwrap();
-    }
-    x.push_str("  </LogCategories>\n");
+    write_unit_definitions(&mut x);
+    write_log_categories(&mut x);
 
     let e = &DEFAULT_EXPERIMENT;
     writeln!(
@@ -171,6 +145,41 @@ fn xml_with_guid(guid: &str) -> String {
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
     x.push_str("</fmiModelDescription>\n");
     x
+}
+
+/// The UnitDefinitions element (the same in FMI 2 and 3).
+pub(crate) fn write_unit_definitions(x: &mut String) {
+    x.push_str("  <UnitDefinitions>\n");
+    for u in UNITS {
+        let mut exponents = String::new();
+        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
+            if e != 0 {
+                write!(exponents, " {name}=\"{e}\"").unwrap();
+            }
+        }
+        writeln!(
+            x,
+            "    <Unit name=\"{}\">\n      <BaseUnit{exponents}/>\n    </Unit>",
+            xml_escape(u.name)
+        )
+        .unwrap();
+    }
+    x.push_str("  </UnitDefinitions>\n");
+}
+
+/// The LogCategories element (the same in FMI 2 and 3).
+pub(crate) fn write_log_categories(x: &mut String) {
+    x.push_str("  <LogCategories>\n");
+    for c in LogCategory::ALL {
+        writeln!(
+            x,
+            "    <Category name=\"{}\" description=\"{}\"/>",
+            c.name(),
+            xml_escape(c.description())
+        )
+        .unwrap();
+    }
+    x.push_str("  </LogCategories>\n");
 }
 
 fn write_variable(x: &mut String, index: usize, v: &Variable) {

@@ -28,6 +28,10 @@ fn checked_in_header_is_current() {
         "fmi2DoStep",
         "fmi2DeSerializeFMUstate",
         "fmi2GetStringStatus",
+        "fmi3InstantiateCoSimulation",
+        "fmi3DoStep",
+        "fmi3GetDirectionalDerivative",
+        "fmi3DeserializeFMUState",
     ] {
         assert!(
             generated.contains(&format!(" {name}(")),

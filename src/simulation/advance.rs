@@ -15,6 +15,18 @@ impl Simulation {
     /// multiples of T: advancing to 5 ms in one call or in five calls of 1 ms gives bit-identical states.
     /// A target within rounding (1e-9 relative) of a multiple of T is taken as that multiple.
     pub fn advance_to(&mut self, t_target: f64) -> Result<AdvanceReport, SimulationError> {
+        self.advance_to_observed(t_target, |_| false)
+    }
+
+    /// [`Self::advance_to`], calling `stop_after` after each sub-step with the state it reached (the FMI 3
+    /// FMU's intermediate updates and early return). When it returns true the advance ends there, short
+    /// of `t_target`, with that sub-step's state kept; with a closure that never stops, the sub-steps are
+    /// `advance_to`'s, bit for bit. On error the state is what it was before the call.
+    pub fn advance_to_observed(
+        &mut self,
+        t_target: f64,
+        mut stop_after: impl FnMut(&Simulation) -> bool,
+    ) -> Result<AdvanceReport, SimulationError> {
         if !t_target.is_finite() || t_target < self.state.time {
             return Err(SimulationError::InvalidInput(format!(
                 "cannot advance from t = {} s to t = {t_target} s",
@@ -55,6 +67,10 @@ impl Simulation {
             report.substeps += 1;
             report.ppe_iterations += self.state.last_ppe_iterations;
             report.impulse += self.state.body_load.total() * dt;
+            if stop_after(self) {
+                limits.into_iter().for_each(|l| self.step_limits.record(l));
+                return Ok(report);
+            }
         }
         self.state.time = self.state.time.max(t_target);
         limits.into_iter().for_each(|l| self.step_limits.record(l));

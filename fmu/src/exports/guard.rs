@@ -2,11 +2,45 @@
 //! mapping of a result to a status with a log message.
 
 use crate::fmi2_types::{fmi2Component, Status};
+use crate::fmi3_state_machine::{fmi3_state_name, Fmi3Function};
 use crate::fmu_error::FmuError;
 use crate::instance::Instance;
 use crate::state_machine::{FmiFunction, MachineState};
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// What the guard needs of a function: its name, and whether the call sequence allows it in a state.
+/// FMI 2's `FmiFunction` and FMI 3's `Fmi3Function` both are.
+pub trait CallSequence: Copy {
+    fn name(self) -> &'static str;
+    fn allowed_in(self, state: MachineState) -> bool;
+    /// The state as this function's standard names it, for messages.
+    fn state_name(self, state: MachineState) -> String;
+}
+
+impl CallSequence for FmiFunction {
+    fn name(self) -> &'static str {
+        FmiFunction::name(self)
+    }
+    fn allowed_in(self, state: MachineState) -> bool {
+        FmiFunction::allowed_in(self, state)
+    }
+    fn state_name(self, state: MachineState) -> String {
+        state.to_string()
+    }
+}
+
+impl CallSequence for Fmi3Function {
+    fn name(self) -> &'static str {
+        Fmi3Function::name(self)
+    }
+    fn allowed_in(self, state: MachineState) -> bool {
+        Fmi3Function::allowed_in(self, state)
+    }
+    fn state_name(self, state: MachineState) -> String {
+        fmi3_state_name(state).to_string()
+    }
+}
 
 /// Runs `body` on the instance behind `c` if `function` may be called in its state.
 ///
@@ -18,22 +52,40 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// * `body` panics: the same, with the panic's message; the panic never reaches the importer.
 pub fn with_instance(
     c: fmi2Component,
-    function: FmiFunction,
+    function: impl CallSequence,
     body: impl FnOnce(&mut Instance) -> Result<Status, FmuError>,
 ) -> Status {
+    with_handle(c, function, |handle| handle.with(body))
+}
+
+/// [`with_instance`] for a body that must let go of the instance while it calls back into the importer
+/// (`fmi3DoStep`'s intermediate updates, during which the importer reads outputs through this library):
+/// the body gets the handle and borrows the instance only for the stretches between callbacks.
+pub fn with_handle(
+    c: fmi2Component,
+    function: impl CallSequence,
+    body: impl FnOnce(InstanceHandle) -> Result<Status, FmuError>,
+) -> Status {
     catch_unwind(AssertUnwindSafe(|| {
-        let Some(instance) = instance_of(c, function) else {
+        let Some(handle) = InstanceHandle::new(c, function.name()) else {
             return Status::Error;
         };
-        if !function.allowed_in(instance.state) {
-            instance.logger.error(&format!(
-                "{}: illegal call sequence: not allowed in the `{}` state",
-                function.name(),
-                instance.state
-            ));
+        let allowed = handle.with(|instance| {
+            let allowed = function.allowed_in(instance.state);
+            if !allowed {
+                instance.logger.error(&format!(
+                    "{}: illegal call sequence: not allowed in the `{}` state",
+                    function.name(),
+                    function.state_name(instance.state)
+                ));
+            }
+            allowed
+        });
+        if !allowed {
             return Status::Error;
         }
-        match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        let outcome = catch_unwind(AssertUnwindSafe(|| body(handle)));
+        handle.with(|instance| match outcome {
             Ok(Ok(status)) => status,
             Ok(Err(e)) => {
                 instance.logger.error(&format!("{}: {e}", function.name()));
@@ -51,13 +103,39 @@ pub fn with_instance(
                 instance.state = MachineState::Error;
                 Status::Error
             }
-        }
+        })
     }))
     .unwrap_or(Status::Error)
 }
 
+/// A live, non-NULL instance pointer, borrowed as `&mut Instance` one closure at a time.
+#[derive(Clone, Copy)]
+pub struct InstanceHandle(*mut Instance);
+
+impl InstanceHandle {
+    /// The handle of `c`, or `None` (reported on stderr) for NULL.
+    fn new(c: fmi2Component, function: &str) -> Option<InstanceHandle> {
+        if c.is_null() {
+            eprintln!("plunge FMU: {function} called with a NULL instance");
+            return None;
+        }
+        Some(InstanceHandle(c as *mut Instance))
+    }
+
+    /// Runs `f` on the instance. `f` must not call into the importer (whose callbacks may call this
+    /// library on the same instance): the borrow lasts exactly as long as `f`.
+    pub fn with<R>(&self, f: impl FnOnce(&mut Instance) -> R) -> R {
+        // SAFETY: by the FMI contract a non-NULL instance pointer is one this library returned from an
+        // instantiate function (a leaked Box<Instance>) and has not freed, and an importer calls one
+        // instance from one thread at a time. Borrows made here never overlap: `with` is not called
+        // inside `f`, and callbacks into the importer (which may re-enter the library on this instance)
+        // are made only between calls of `with`, so this is the only reference while `f` runs.
+        f(unsafe { &mut *self.0 })
+    }
+}
+
 /// The instance behind a handle, or `None` (reported on stderr) for NULL.
-pub fn instance_of<'a>(c: fmi2Component, function: FmiFunction) -> Option<&'a mut Instance> {
+pub fn instance_of<'a>(c: fmi2Component, function: impl CallSequence) -> Option<&'a mut Instance> {
     if c.is_null() {
         eprintln!(
             "plunge FMU: {} called with a NULL instance",

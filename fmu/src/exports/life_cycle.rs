@@ -20,7 +20,7 @@ use std::ptr;
 ///
 /// # Safety
 /// A non-NULL `s` must point to a NUL-terminated string valid for the call.
-unsafe fn optional_str<'a>(s: fmi2String) -> Option<std::borrow::Cow<'a, str>> {
+pub(crate) unsafe fn optional_str<'a>(s: fmi2String) -> Option<std::borrow::Cow<'a, str>> {
     if s.is_null() {
         None
     } else {
@@ -161,28 +161,42 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const fmi2String,
 ) -> Status {
     with_instance(c, FmiFunction::SetDebugLogging, |instance| {
-        let on = logging_on != FMI2_FALSE;
-        // SAFETY: n_categories pointers by the caller's contract.
-        let names = unsafe { super::guard::input_array(categories, n_categories, "categories") }?;
-        if names.is_empty() {
-            instance.logger.set_all(on);
-            return Ok(Status::Ok);
-        }
-        for &name in names {
-            // SAFETY: each entry is a C string by the caller's contract.
-            let name = unsafe { optional_str(name) }
-                .ok_or_else(|| FmuError::new("a category name is NULL"))?;
-            let category = LogCategory::from_name(&name).ok_or_else(|| {
-                let known: Vec<&str> = LogCategory::ALL.iter().map(|c| c.name()).collect();
-                FmuError::new(format!(
-                    "unknown log category `{name}`; the categories are {}",
-                    known.join(", ")
-                ))
-            })?;
-            instance.logger.set(category, on);
-        }
-        Ok(Status::Ok)
+        // SAFETY: n_categories C strings by the caller's contract.
+        unsafe { set_debug_logging(instance, logging_on != FMI2_FALSE, n_categories, categories) }
     })
+}
+
+/// The body of `fmi2SetDebugLogging` and `fmi3SetDebugLogging`: every category when there are none, else
+/// the ones named.
+///
+/// # Safety
+/// `categories` must point to `n_categories` C strings (NULL or NUL-terminated).
+pub(crate) unsafe fn set_debug_logging(
+    instance: &mut Instance,
+    on: bool,
+    n_categories: usize,
+    categories: *const fmi2String,
+) -> Result<Status, FmuError> {
+    // SAFETY: n_categories pointers by the caller's contract.
+    let names = unsafe { super::guard::input_array(categories, n_categories, "categories") }?;
+    if names.is_empty() {
+        instance.logger.set_all(on);
+        return Ok(Status::Ok);
+    }
+    for &name in names {
+        // SAFETY: each entry is a C string by the caller's contract.
+        let name = unsafe { optional_str(name) }
+            .ok_or_else(|| FmuError::new("a category name is NULL"))?;
+        let category = LogCategory::from_name(&name).ok_or_else(|| {
+            let known: Vec<&str> = LogCategory::ALL.iter().map(|c| c.name()).collect();
+            FmuError::new(format!(
+                "unknown log category `{name}`; the categories are {}",
+                known.join(", ")
+            ))
+        })?;
+        instance.logger.set(category, on);
+    }
+    Ok(Status::Ok)
 }
 
 /// Records the start time (the solver's t = 0) and the optional stop time; the tolerance is not used.
