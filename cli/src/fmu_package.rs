@@ -1,9 +1,12 @@
-//! `plunge fmu`: packs the FMI 2.0 Co-Simulation FMU (`target/fmu/plunge.fmu` by default).
+//! `plunge fmu`: packs the FMI 2.0 Co-Simulation FMU (`target/fmu/plunge.fmu` by default), or with
+//! `--fmi-version 3` the FMI 3.0 one (`target/fmu/plunge-fmi3.fmu`).
 //!
 //! The archive holds `modelDescription.xml` and `documentation/index.html` (both generated from the FMU's
-//! variable table and checked in under `modelDescription/`), `binaries/linux64/plunge.so` (the release
-//! build of the `plunge-fmu` crate, `target/release/libplunge.so`), and `resources/default_scene.toml`
-//! (the default scene, which the FMU's parameters override).
+//! variable table and checked in under `modelDescription/`, FMI 3's XML under `modelDescription/fmi3/`),
+//! the release build of the `plunge-fmu` crate (`target/release/libplunge.so`, which exports both
+//! standards' functions) as `binaries/linux64/plunge.so` (FMI 2) or `binaries/x86_64-linux/plunge.so`
+//! (FMI 3's platform tuple), and `resources/default_scene.toml` (the default scene, which the FMU's
+//! parameters override).
 
 use std::fs::File;
 use std::io::Write;
@@ -11,12 +14,64 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
-/// The file name of the FMU, after its model identifier.
+/// The file name of the FMI 2 FMU, after its model identifier.
 pub const FMU_FILE_NAME: &str = "plunge.fmu";
 
+/// Which standard's FMU to pack.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    Two,
+    Three,
+}
+
+impl FmiVersion {
+    /// From `--fmi-version`: 2 or 3.
+    pub fn from_number(n: u8) -> Result<FmiVersion, String> {
+        match n {
+            2 => Ok(FmiVersion::Two),
+            3 => Ok(FmiVersion::Three),
+            _ => Err(format!("--fmi-version {n}: 2 or 3")),
+        }
+    }
+
+    /// The .fmu's file name.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            FmiVersion::Two => FMU_FILE_NAME,
+            FmiVersion::Three => "plunge-fmi3.fmu",
+        }
+    }
+
+    /// The checked-in modelDescription.xml, relative to the workspace root.
+    fn model_description(self) -> &'static str {
+        match self {
+            FmiVersion::Two => "modelDescription/modelDescription.xml",
+            FmiVersion::Three => "modelDescription/fmi3/modelDescription.xml",
+        }
+    }
+
+    /// Where the shared library goes in the archive.
+    fn binary_entry(self) -> &'static str {
+        match self {
+            FmiVersion::Two => "binaries/linux64/plunge.so",
+            FmiVersion::Three => "binaries/x86_64-linux/plunge.so",
+        }
+    }
+
+    /// A function the library must export for this standard.
+    fn marker_symbol(self) -> &'static [u8] {
+        match self {
+            FmiVersion::Two => b"fmi2Instantiate",
+            FmiVersion::Three => b"fmi3InstantiateCoSimulation",
+        }
+    }
+}
+
 /// Where `plunge fmu` writes without `--out`, relative to the workspace root.
-pub fn default_fmu_path(workspace_root: &Path) -> PathBuf {
-    target_dir(workspace_root).join("fmu").join(FMU_FILE_NAME)
+pub fn default_fmu_path(workspace_root: &Path, version: FmiVersion) -> PathBuf {
+    target_dir(workspace_root)
+        .join("fmu")
+        .join(version.file_name())
 }
 
 /// Cargo's target folder: `CARGO_TARGET_DIR` if set, else `<workspace>/target`.
@@ -34,21 +89,24 @@ fn target_dir(workspace_root: &Path) -> PathBuf {
     }
 }
 
-/// Builds the .fmu at `out` (a file path, or a folder to put `plunge.fmu` in) from the release library
-/// and the checked-in generated files of `workspace_root`. Returns the path written.
-pub fn package_fmu(out: &Path, workspace_root: &Path) -> Result<PathBuf, String> {
-    package_with_target_dir(out, workspace_root, &target_dir(workspace_root))
+/// Builds the .fmu at `out` (a file path, or a folder to put the version's file name in) from the
+/// release library and the checked-in generated files of `workspace_root`. Returns the path written.
+pub fn package_fmu(
+    out: &Path,
+    workspace_root: &Path,
+    version: FmiVersion,
+) -> Result<PathBuf, String> {
+    package_with_target_dir(out, workspace_root, &target_dir(workspace_root), version)
 }
 
 fn package_with_target_dir(
     out: &Path,
     workspace_root: &Path,
     target: &Path,
+    version: FmiVersion,
 ) -> Result<PathBuf, String> {
     let library = target.join("release").join("libplunge.so");
-    let model_description = workspace_root
-        .join("modelDescription")
-        .join("modelDescription.xml");
+    let model_description = workspace_root.join(version.model_description());
     let documentation = workspace_root
         .join("modelDescription")
         .join("documentation")
@@ -60,7 +118,7 @@ fn package_with_target_dir(
         &library,
         " (build it first: cargo build --release -p plunge-fmu)",
     )?;
-    if !contains(&library_bytes, b"fmi2Instantiate") {
+    if !contains(&library_bytes, version.marker_symbol()) {
         return Err(format!(
             "{} does not export the FMI functions: is it the plunge-fmu build?",
             library.display()
@@ -70,7 +128,7 @@ fn package_with_target_dir(
     let documentation_bytes = read(&documentation, "")?;
 
     let out = if out.is_dir() {
-        out.join(FMU_FILE_NAME)
+        out.join(version.file_name())
     } else {
         out.to_path_buf()
     };
@@ -82,7 +140,7 @@ fn package_with_target_dir(
     let partial = out.with_extension("fmu.partial");
     let entries: [(&str, &[u8], u32); 4] = [
         ("modelDescription.xml", &model_description_bytes, 0o644),
-        ("binaries/linux64/plunge.so", &library_bytes, 0o755),
+        (version.binary_entry(), &library_bytes, 0o755),
         (
             "resources/default_scene.toml",
             plunge::DEFAULT_SCENE.as_bytes(),
@@ -137,12 +195,18 @@ mod tests {
         std::fs::create_dir_all(root.join("modelDescription/documentation")).unwrap();
         std::fs::write(
             root.join("target/release/libplunge.so"),
-            b"\x7fELF...fmi2Instantiate...",
+            b"\x7fELF...fmi2Instantiate...fmi3InstantiateCoSimulation...",
         )
         .unwrap();
         std::fs::write(
             root.join("modelDescription/modelDescription.xml"),
             "<fmiModelDescription/>",
+        )
+        .unwrap();
+        std::fs::create_dir_all(root.join("modelDescription/fmi3")).unwrap();
+        std::fs::write(
+            root.join("modelDescription/fmi3/modelDescription.xml"),
+            "<fmiModelDescription fmiVersion=\"3.0\"/>",
         )
         .unwrap();
         std::fs::write(
@@ -160,6 +224,7 @@ mod tests {
             &root.join("target/fmu/plunge.fmu"),
             &root,
             &root.join("target"),
+            FmiVersion::Two,
         )
         .unwrap();
         let mut zip = zip::ZipArchive::new(File::open(&out).unwrap()).unwrap();
@@ -194,10 +259,11 @@ mod tests {
         let root = workspace("twice");
         std::fs::create_dir_all(root.join("out")).unwrap();
         let target = root.join("target");
-        let a = package_with_target_dir(&root.join("out"), &root, &target).unwrap();
+        let a =
+            package_with_target_dir(&root.join("out"), &root, &target, FmiVersion::Two).unwrap();
         assert_eq!(a, root.join("out/plunge.fmu"));
         let first = std::fs::read(&a).unwrap();
-        package_with_target_dir(&a, &root, &target).unwrap();
+        package_with_target_dir(&a, &root, &target, FmiVersion::Two).unwrap();
         assert_eq!(std::fs::read(&a).unwrap(), first);
     }
 
@@ -205,8 +271,43 @@ mod tests {
     fn a_missing_library_says_how_to_build_it() {
         let root = workspace("missing");
         std::fs::remove_file(root.join("target/release/libplunge.so")).unwrap();
-        let e =
-            package_with_target_dir(&root.join("x.fmu"), &root, &root.join("target")).unwrap_err();
+        let e = package_with_target_dir(
+            &root.join("x.fmu"),
+            &root,
+            &root.join("target"),
+            FmiVersion::Two,
+        )
+        .unwrap_err();
         assert!(e.contains("cargo build --release -p plunge-fmu"), "{e}");
+    }
+
+    #[test]
+    fn the_fmi3_archive_has_its_own_xml_and_the_platform_tuple_folder() {
+        let root = workspace("fmi3");
+        let target = root.join("target");
+        std::fs::create_dir_all(root.join("out")).unwrap();
+        let out =
+            package_with_target_dir(&root.join("out"), &root, &target, FmiVersion::Three).unwrap();
+        assert_eq!(out, root.join("out/plunge-fmi3.fmu"));
+        let mut zip = zip::ZipArchive::new(File::open(&out).unwrap()).unwrap();
+        let mut names: Vec<String> = zip.file_names().map(str::to_string).collect();
+        names.sort();
+        assert_eq!(
+            names,
+            [
+                "binaries/x86_64-linux/plunge.so",
+                "documentation/index.html",
+                "modelDescription.xml",
+                "resources/default_scene.toml"
+            ]
+        );
+        let mut xml = String::new();
+        zip.by_name("modelDescription.xml")
+            .unwrap()
+            .read_to_string(&mut xml)
+            .unwrap();
+        assert!(xml.contains("fmiVersion=\"3.0\""), "{xml}");
+        assert_eq!(FmiVersion::from_number(3), Ok(FmiVersion::Three));
+        assert!(FmiVersion::from_number(1).is_err());
     }
 }

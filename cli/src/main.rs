@@ -40,11 +40,15 @@ enum Command {
     /// Run a scene at several spacings and estimate the discretisation error of what it reports
     /// (Celik et al. 2008): convergence.json, convergence.md and plots.
     Converge(converge_command::ConvergeArgs),
-    /// Package the FMI 2.0 Co-Simulation FMU (after `cargo build --release`).
+    /// Package the FMI 2.0 (default) or 3.0 Co-Simulation FMU (after `cargo build --release`).
     Fmu {
-        /// Where to write the .fmu (default: target/fmu/plunge.fmu).
+        /// Where to write the .fmu (default: target/fmu/plunge.fmu, with --fmi-version 3
+        /// target/fmu/plunge-fmi3.fmu).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// The FMI version of the FMU: 2 or 3 (the same library exports both).
+        #[arg(long, default_value_t = 2)]
+        fmi_version: u8,
     },
     /// Check a scene file (with overrides) and print it with every default filled in.
     Check {
@@ -64,10 +68,17 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Run(args) => run_command::run(args),
         Command::Converge(args) => converge_command::run(args),
-        Command::Fmu { out } => {
+        Command::Fmu { out, fmi_version } => {
+            let version = match fmu_package::FmiVersion::from_number(fmi_version) {
+                Ok(version) => version,
+                Err(message) => {
+                    eprintln!("error: {message}");
+                    return ExitCode::from(2);
+                }
+            };
             let root = workspace_root();
-            let out = out.unwrap_or_else(|| fmu_package::default_fmu_path(&root));
-            match fmu_package::package_fmu(&out, &root) {
+            let out = out.unwrap_or_else(|| fmu_package::default_fmu_path(&root, version));
+            match fmu_package::package_fmu(&out, &root, version) {
                 Ok(path) => {
                     eprintln!("wrote {}", path.display());
                     ExitCode::SUCCESS

@@ -9,8 +9,8 @@
 //! 3. [`Instance::end_fmi3_step`]: the simulation put back, the outputs and the clock of the step, which
 //!    ended either at its end or early at a sub-step (early return).
 //!
-//! The contact that triggers an early return is the water's load on the body switching on (entry) or off
-//! (exit): [`ContactWatcher`].
+//! The contact that triggers an early return is the water's pressure load on the body switching on
+//! (entry) or off (exit): [`ContactWatcher`].
 
 use super::{Instance, Running};
 use crate::fmi2_types::Status;
@@ -69,8 +69,11 @@ pub struct Fmi3StepOutcome {
 
 /// Follows the body's contact with the water over the sub-steps of a step, and what they did so far.
 ///
-/// The body is *wet* when the fluid's load on it (pressure and viscous force) is not zero: with no fluid
-/// particle near its surface, the solver leaves every ring particle dry and the load is exactly zero.
+/// The body is *wet* when the pressure part of the fluid's load on it is not zero. The solver leaves a
+/// ring particle out of the load while no fluid particle lies within 1.5 dx of its surface point
+/// (`numerics.dry_body_atmosphere`, the default), so the pressure load is exactly zero until the water
+/// comes within that distance of the surface, and again once it has all left. (The viscous part is not
+/// used: it reaches as far as the kernel, about 2 dx, and is non-zero, if tiny, before the water touches.)
 #[derive(Clone, Copy, Debug)]
 pub struct ContactWatcher {
     /// `None` before the simulation's first sub-step (no load has been computed yet).
@@ -102,7 +105,7 @@ impl ContactWatcher {
 }
 
 fn is_wet(simulation: &Simulation) -> bool {
-    simulation.state().body_load.total() != Vector2::zeros()
+    simulation.state().body_load.pressure != Vector2::zeros()
 }
 
 impl Instance {
