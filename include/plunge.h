@@ -706,6 +706,59 @@ fmi3Status fmi3Reset(fmi3Instance instance);
 
 // # Safety
 // `instance` must be NULL or a live instance.
+fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance);
+
+// # Safety
+// `instance` must be NULL or a live instance; the out-pointers are not written.
+fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance,
+                                       fmi3Boolean noSetFmuStatePriorToCurrentPoint,
+                                       fmi3Boolean *enterEventMode,
+                                       fmi3Boolean *terminateSimulation);
+
+// # Safety
+// `instance` must be NULL or a live instance.
+fmi3Status fmi3SetTime(fmi3Instance instance, fmi3Float64 time);
+
+// # Safety
+// `instance` must be NULL or a live instance; the array is not read.
+fmi3Status fmi3SetContinuousStates(fmi3Instance instance,
+                                   const fmi3Float64 *continuousStates,
+                                   size_t nContinuousStates);
+
+// # Safety
+// `instance` must be NULL or a live instance; the array is not written.
+fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance,
+                                             fmi3Float64 *derivatives,
+                                             size_t nContinuousStates);
+
+// # Safety
+// `instance` must be NULL or a live instance; the array is not written.
+fmi3Status fmi3GetEventIndicators(fmi3Instance instance,
+                                  fmi3Float64 *eventIndicators,
+                                  size_t nEventIndicators);
+
+// # Safety
+// `instance` must be NULL or a live instance; the array is not written.
+fmi3Status fmi3GetContinuousStates(fmi3Instance instance,
+                                   fmi3Float64 *continuousStates,
+                                   size_t nContinuousStates);
+
+// # Safety
+// `instance` must be NULL or a live instance; the array is not written.
+fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance,
+                                             fmi3Float64 *nominals,
+                                             size_t nContinuousStates);
+
+// # Safety
+// `instance` must be NULL or a live instance; the out-pointer is not written.
+fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t *nEventIndicators);
+
+// # Safety
+// `instance` must be NULL or a live instance; the out-pointer is not written.
+fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nContinuousStates);
+
+// # Safety
+// `instance` must be NULL or a live instance.
 fmi3Status fmi3EnterEventMode(fmi3Instance instance);
 
 // # Safety
@@ -734,7 +787,8 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance,
                                     fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime);
 
-// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`).
+// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`); `time` (the
+// independent variable) is the time of the last completed step.
 //
 // # Safety
 // `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.

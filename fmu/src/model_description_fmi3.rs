@@ -17,6 +17,11 @@ use std::fmt::Write;
 
 const TOKEN_PLACEHOLDER: &str = "@INSTANTIATION_TOKEN@";
 
+/// FMI 3's independent variable `time` (every FMI 3 FMU declares exactly one), the value reference after
+/// the variable table's (FMI 2 leaves it implicit, so it is not in the table): readable, the master time
+/// the instance is at.
+pub const TIME_VALUE_REFERENCE: u32 = VARIABLES.len() as u32;
+
 /// The XML text of the FMI 3 modelDescription.xml.
 pub fn model_description_fmi3_xml() -> String {
     let template = xml_with_token(TOKEN_PLACEHOLDER);
@@ -63,6 +68,12 @@ fn xml_with_token(token: &str) -> String {
     )
     .unwrap();
     x.push_str("  <ModelVariables>\n");
+    writeln!(
+        x,
+        "    <Float64 name=\"time\" valueReference=\"{TIME_VALUE_REFERENCE}\" causality=\"independent\" \
+         variability=\"continuous\" unit=\"s\"\n      description=\"Simulation time, s (the master's).\"/>"
+    )
+    .unwrap();
     for v in VARIABLES {
         write_variable(&mut x, v);
     }

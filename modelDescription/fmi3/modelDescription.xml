@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="plunge"
-  instantiationToken="{9b5a8000-5c70-532b-59f9-3ffadda4766d}"
+  instantiationToken="{6be9aa62-9ed4-35f5-a79d-1f2b97bef931}"
   description="2D incompressible SPH basin with a rigid circular cylinder whose motion is prescribed by the inputs; outputs the hydrodynamic force of the fluid on the cylinder per metre of span (SI units, y up, gauge pressure, gravity excluded)."
   generationTool="plunge-fmu 0.1.0"
   version="0.1.0"
@@ -60,6 +60,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>
   <ModelVariables>
+    <Float64 name="time" valueReference="36" causality="independent" variability="continuous" unit="s"
+      description="Simulation time, s (the master's)."/>
     <Float64 name="fluid.density" valueReference="0" causality="parameter" variability="fixed" unit="kg/m3" start="1000.0"
       description="Reference density of the water, kg/m3 (overrides the scene&apos;s fluid.density)."/>
     <Float64 name="fluid.viscosity" valueReference="1" causality="parameter" variability="fixed" unit="m2/s" start="1e-6"

@@ -10,6 +10,7 @@ pub mod do_step;
 pub mod fmu_state;
 pub mod instantiate;
 pub mod life_cycle;
+pub mod model_exchange;
 pub mod modes;
 pub mod variable_access;
 

@@ -10,6 +10,7 @@ use crate::fmi3_types::{
     fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Int32, fmi3String, fmi3ValueReference, Fmi3Status,
 };
 use crate::fmu_error::FmuError;
+use crate::model_description_fmi3::TIME_VALUE_REFERENCE;
 use std::ffi::CStr;
 
 /// Reads `nvr` values into `values` with `get`.
@@ -62,7 +63,8 @@ unsafe fn set_each<T: Copy>(
     Ok(Status::Ok)
 }
 
-/// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`).
+/// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`); `time` (the
+/// independent variable) is the time of the last completed step.
 ///
 /// # Safety
 /// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
@@ -76,7 +78,12 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 ) -> Fmi3Status {
     guarded(instance, Fmi3Function::GetFloat64, |i| {
         // SAFETY: as this function's contract.
-        unsafe { get_each(vr, nvr, values, n_values, |r| i.get_real(r)) }
+        unsafe {
+            get_each(vr, nvr, values, n_values, |r| match r {
+                TIME_VALUE_REFERENCE => Ok(i.time()),
+                _ => i.get_real(r),
+            })
+        }
     })
 }
 
@@ -94,7 +101,16 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 ) -> Fmi3Status {
     guarded(instance, Fmi3Function::SetFloat64, |i| {
         // SAFETY: as this function's contract.
-        unsafe { set_each(vr, nvr, values, n_values, |r, v| i.set_real(r, v)) }
+        unsafe {
+            set_each(vr, nvr, values, n_values, |r, v| {
+                match r {
+                TIME_VALUE_REFERENCE => Err(FmuError::new(
+                    "`time` is the independent variable: it advances with fmi3DoStep and cannot be set",
+                )),
+                _ => i.set_real(r, v),
+            }
+            })
+        }
     })
 }
 
