@@ -25,6 +25,7 @@ cargo test --workspace --release
 
 step "plunge fmu"
 ./target/release/plunge fmu
+./target/release/plunge fmu --fmi-version 3
 
 step "python environment"
 scripts/setup-python.sh

@@ -2,7 +2,8 @@
 
 The FMU is `target/fmu/plunge.fmu`, rebuilt at the start of the session with
 `cargo build --release -p plunge-fmu -p plunge-cli` and `target/release/plunge fmu`, unless PLUNGE_FMU
-names an existing .fmu to test instead (then nothing is built).
+names an existing .fmu to test instead (then nothing is built); the FMI 3.0 FMU (`fmu3_path`) is
+`target/fmu/plunge-fmi3.fmu`, packed from the same build, unless PLUNGE_FMU3 names one.
 """
 
 import os
@@ -39,6 +40,23 @@ def _build_fmu() -> Path:
 @pytest.fixture(scope="session")
 def fmu_path() -> Path:
     return _build_fmu()
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(fmu_path) -> Path:
+    """The FMI 3.0 FMU, `target/fmu/plunge-fmi3.fmu` (`plunge fmu --fmi-version 3` of the same build), or
+    the file PLUNGE_FMU3 names."""
+    given = os.environ.get("PLUNGE_FMU3")
+    if given:
+        path = Path(given)
+        assert path.is_file(), f"PLUNGE_FMU3={given} is not a file"
+        return path
+    out = ROOT / "target" / "fmu" / "plunge-fmi3.fmu"
+    subprocess.run(
+        [str(ROOT / "target" / "release" / "plunge"), "fmu", "--fmi-version", "3", "--out", str(out)],
+        cwd=ROOT, check=True,
+    )
+    return out
 
 
 @pytest.fixture(scope="session")
