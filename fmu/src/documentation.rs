@@ -1,6 +1,7 @@
 //! documentation/index.html of the FMU, written from the variable table.
 
 use crate::model_description::{guid, xml_escape, MODEL_SUMMARY};
+use crate::model_description_fmi3::instantiation_token;
 use crate::variables::{Causality, LogCategory, VariableType, DEFAULT_EXPERIMENT, VARIABLES};
 use std::fmt::Write;
 
@@ -15,12 +16,16 @@ pub fn documentation_html() -> String {
          table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.2em .5em;vertical-align:top}\
          code{white-space:nowrap}</style>\n",
     );
-    h.push_str("</head>\n<body>\n<h1>plunge: FMI 2.0 Co-Simulation FMU</h1>\n");
+    h.push_str("</head>\n<body>\n<h1>plunge: FMI 2.0 and FMI 3.0 Co-Simulation FMU</h1>\n");
     writeln!(h, "<p>{}</p>", xml_escape(MODEL_SUMMARY)).unwrap();
     writeln!(
         h,
-        "<p>Model identifier <code>plunge</code>, GUID <code>{}</code>.</p>",
-        guid()
+        "<p>Model identifier <code>plunge</code>; FMI 2.0 GUID <code>{}</code>, FMI 3.0 instantiation token \
+         <code>{}</code>. The same shared library serves both standards (<code>plunge.fmu</code> and \
+         <code>plunge-fmi3.fmu</code>), from the same variable table and the same solver: the same inputs at \
+         the same communication points give the same bits in every output.</p>",
+        guid(),
+        instantiation_token()
     )
     .unwrap();
     h.push_str(
@@ -71,6 +76,7 @@ pub fn documentation_html() -> String {
          was. ModelStructure declares the force outputs dependent on <code>body.ax</code> and \
          <code>body.ay</code> and every other output on no input.</p>\n",
     );
+    h.push_str(FMI3_SECTION);
     for (title, causality) in [
         ("Parameters", Causality::Parameter),
         ("Inputs", Causality::Input),
@@ -113,3 +119,39 @@ pub fn documentation_html() -> String {
     h.push_str("</ul>\n</body>\n</html>\n");
     h
 }
+
+/// What the FMI 3.0 FMU adds to the FMI 2.0 one.
+const FMI3_SECTION: &str = "<h2>FMI 3.0</h2>\n<ul>\n\
+<li>Co-Simulation only (<code>fmi3InstantiateModelExchange</code> and \
+<code>fmi3InstantiateScheduledExecution</code> return NULL with the reason logged), without Event Mode \
+(<code>hasEventMode=\"false\"</code>: instantiate with <code>eventModeUsed = false</code>), clocks or \
+structural parameters. Variables are Float64, Int32 and String (FMI 2's Real, Integer, String), with the \
+same value references; <code>time</code> is the independent variable. \
+<code>fmi3EnterInitializationMode</code> takes the start and stop time that FMI 2 gives to \
+<code>fmi2SetupExperiment</code>.</li>\n\
+<li><b>Intermediate updates</b> (<code>providesIntermediateUpdate</code>): with an \
+<code>intermediateUpdate</code> callback, the FMU calls it after every internal sub-step of \
+<code>fmi3DoStep</code> with that sub-step's time; the outputs are then those of the sub-step \
+(<code>intermediateUpdate=\"true\"</code>) and may be read with <code>fmi3GetFloat64</code> or \
+<code>fmi3GetInt32</code> inside the callback (nothing may be set).</li>\n\
+<li><b>Early return</b> (<code>mightReturnEarlyFromDoStep</code>, \
+<code>canReturnEarlyAfterIntermediateUpdate</code>): instantiated with <code>earlyReturnAllowed</code>, \
+<code>fmi3DoStep</code> ends at the sub-step where the body touches the water and at the one where it \
+leaves it, with <code>*earlyReturn = true</code> and <code>*lastSuccessfulTime</code> that sub-step's time; \
+the instance is then at that time, and the next step starts there (with the inputs at that time). The body \
+touches the water when the pressure part of the fluid's load on it becomes non-zero: the solver counts a ring \
+particle of the body as wet once a fluid particle lies within 1.5 <code>numerics.dx</code> of its surface \
+point, so the contact is seen to within that distance (the viscous part reaches about 2 dx and is not \
+used). An <code>earlyReturnRequested</code> from the callback ends the step at the sub-step of that \
+callback. A contact at the last sub-step of a step is no early return (the step ended there anyway). After \
+an early return <code>added_mass</code> and the directional derivatives are those of the last step that \
+ran to its end (the added mass is measured at the last sub-step of a complete step).</li>\n\
+<li><b>Directional and adjoint derivatives</b> (<code>fmi3GetDirectionalDerivative</code>, \
+<code>fmi3GetAdjointDerivative</code>): the same Jacobian as FMI 2's, &#8706;F<sub>i</sub>/&#8706;a<sub>j</sub> \
+= &minus;M<sub>ij</sub> of the force outputs by <code>body.ax</code>, <code>body.ay</code>: the added mass, \
+valid as the instantaneous linear response of the load to the body's acceleration at fixed positions and \
+velocities. The load's actual response over a step is linear in the acceleration; the measured added mass is \
+its slope to within the discretisation (15 % below it at dx = 18 mm, 5 % at 10 mm, for a cylinder held \
+0.15 m deep). <code>fmi3GetVariableDependencies</code> gives the ModelStructure's dependencies.</li>\n\
+<li>FMU states (<code>fmi3GetFMUState</code>, serialization) as in FMI 2; output derivatives are not \
+provided.</li>\n</ul>\n";
