@@ -787,8 +787,8 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance,
                                     fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime);
 
-// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`); `time` (the
-// independent variable) is the time of the last completed step.
+// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`), with `time`
+// (the independent variable) the sub-step's; otherwise `time` is where the last step ended.
 //
 // # Safety
 // `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.

@@ -49,6 +49,8 @@ pub struct Instance {
     pub string_results: Vec<CString>,
     /// What an FMI 3 importer asked for at instantiation (`None` for an FMI 2 instance).
     pub fmi3: Option<Fmi3Options>,
+    /// Inside an FMI 3 intermediate update: the master time of its sub-step.
+    intermediate_time: Option<f64>,
 }
 
 impl Instance {
@@ -83,6 +85,7 @@ impl Instance {
             serialized: None,
             string_results: Vec::new(),
             fmi3: None,
+            intermediate_time: None,
         }
     }
 

@@ -156,14 +156,21 @@ impl Instance {
         t: f64,
     ) {
         let observables = simulation.observables();
-        let length = Fmi3Step::master_time(self.clock.start_time, simulation) - t;
-        self.publish_outputs(&observables, progress, Some((Vector2::zeros(), length)));
+        let time = Fmi3Step::master_time(self.clock.start_time, simulation);
+        self.publish_outputs(&observables, progress, Some((Vector2::zeros(), time - t)));
+        self.intermediate_time = Some(time);
         self.state = MachineState::StepInProgress;
     }
 
     /// Back to Step Mode after the importer's `intermediateUpdate` returned.
     pub fn leave_intermediate_update(&mut self) {
+        self.intermediate_time = None;
         self.state = MachineState::StepComplete;
+    }
+
+    /// FMI 3's `time`: the sub-step's inside an intermediate update, else where the last step ended.
+    pub fn fmi3_time(&self) -> f64 {
+        self.intermediate_time.unwrap_or(self.clock.time)
     }
 
     /// The last part of `fmi3DoStep`: the simulation back in place; on success the outputs and the
@@ -184,6 +191,7 @@ impl Instance {
         } = step;
         let reached = simulation.time();
         self.running = Some(Running { simulation });
+        self.intermediate_time = None;
         let report = match result {
             Ok(report) => report,
             Err(e) => {

@@ -170,6 +170,13 @@ unsafe fn record_update(
         let vr = vr(output);
         let mut value = f64::NAN;
         let got = (f.fmi3GetFloat64)(inst, &vr, 1, &mut value, 1);
+        let time_vr = self::vr("time");
+        let mut now = f64::NAN;
+        assert_eq!((f.fmi3GetFloat64)(inst, &time_vr, 1, &mut now, 1), OK);
+        assert_eq!(
+            now, time,
+            "`time` inside an intermediate update is the sub-step's"
+        );
         let (mut a, mut b, mut c, mut d) = (false, false, false, 0.0);
         let stepped = (f.fmi3DoStep)(inst, time, 1e-3, true, &mut a, &mut b, &mut c, &mut d);
         let k = env.updates.borrow().len();

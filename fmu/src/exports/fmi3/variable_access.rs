@@ -63,8 +63,8 @@ unsafe fn set_each<T: Copy>(
     Ok(Status::Ok)
 }
 
-/// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`); `time` (the
-/// independent variable) is the time of the last completed step.
+/// Outputs are readable inside an intermediate update too (`intermediateUpdate = "true"`), with `time`
+/// (the independent variable) the sub-step's; otherwise `time` is where the last step ended.
 ///
 /// # Safety
 /// `instance` must be NULL or a live instance; `vr` and `values` must point to their counts' elements.
@@ -80,7 +80,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
         // SAFETY: as this function's contract.
         unsafe {
             get_each(vr, nvr, values, n_values, |r| match r {
-                TIME_VALUE_REFERENCE => Ok(i.time()),
+                TIME_VALUE_REFERENCE => Ok(i.fmi3_time()),
                 _ => i.get_real(r),
             })
         }
