@@ -4,6 +4,7 @@ FMI 2 run shows, and fmi3GetDirectionalDerivative gives the added mass."""
 
 import math
 import zipfile
+from pathlib import Path
 
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
@@ -200,3 +201,34 @@ def test_the_directional_derivative_is_minus_the_added_mass_and_the_slope_of_the
         assert up == pytest.approx(dfy, rel=0.2)
     finally:
         three.free()
+
+
+def test_every_fmi3_function_is_exported_with_the_standards_prototype(fmu3_path, tmp_path):
+    """Every function type of fmpy's fmi3FunctionTypes.h is exported by the library (fmpy resolves them
+    all at load), and include/plunge.h compiles after fmi3Functions.h, so each prototype is the standard's."""
+    import ctypes
+    import re
+    import subprocess
+
+    import fmpy
+
+    from conftest import ROOT
+
+    headers = Path(fmpy.__file__).parent / "c-code"
+    names = re.findall(r"(fmi3\w+)TYPE\s*\(", (headers / "fmi3FunctionTypes.h").read_text())
+    assert len(names) > 60, names
+    folder = extract(str(fmu3_path), unzipdir=str(tmp_path / "symbols"))
+    library = ctypes.CDLL(str(Path(folder) / "binaries" / "x86_64-linux" / "plunge.so"))
+    missing = [n for n in names if not hasattr(library, n)]
+    assert missing == []
+    source = tmp_path / "prototypes.c"
+    source.write_text('#include "fmi2Functions.h"\n#include "fmi3Functions.h"\n#include "plunge.h"\n'
+                      "int main(void) { return fmi3GetVersion()[0] == '3' ? 0 : 1; }\n")
+    exe = tmp_path / "prototypes"
+    build = subprocess.run(
+        ["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{headers}", f"-I{ROOT / 'include'}", str(source),
+         str(Path(folder) / "binaries" / "x86_64-linux" / "plunge.so"), "-o", str(exe)],
+        capture_output=True, text=True,
+    )
+    assert build.returncode == 0, build.stderr
+    assert subprocess.run([str(exe)]).returncode == 0
