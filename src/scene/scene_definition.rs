@@ -207,8 +207,9 @@ pub struct Numerics {
     /// the penetration by 1.4e-8 m, with 16.8 instead of 20.7 PPE iterations per step; 3e-1 moved the
     /// added mass by 3.5 % in a step (docs/benchmarks.md). Where a separation decision falls the other
     /// way, the difference grows from there like any other: 8.2e-5 m by 0.13 s at dx 7.5 mm and Courant
-    /// 0.1. The estimate a prescribed body reports (the FMU's `added_mass` output) is solved to
-    /// `ppe_tolerance`.
+    /// 0.1. The estimate a prescribed body reports (the FMU's `added_mass` output and its directional
+    /// derivatives) is solved to the same tolerance: over the FMU's entry at 1 m/s (dx 10 mm, h = 1 ms)
+    /// 1e-1 against 1e-5 moved it by at most 8e-6 of itself (median 1.6e-6), the force not at all.
     pub response_tolerance: f64,
     /// α of a numerical viscosity ν_a = α h c₀ between fluid particles, c₀ = √(g H₀) the gravity-wave speed
     /// of the initial water, added to ν in the Morris term (not against walls or the body, whose friction

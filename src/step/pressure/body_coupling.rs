@@ -72,14 +72,14 @@ pub fn body_outcome(
     let mut added_mass = None;
     let mut new_responses = None;
     if free && ctx.numerics.body_coupling == BodyCouplingChoice::Bordered {
-        let (_, response_forces) = coupling.responses(false, free, iterations)?;
+        let (_, response_forces) = coupling.responses(false, iterations)?;
         let added = added_mass_from_responses(response_forces);
         let other = viscous_force + contact_force + ctx.gravity * b.mass;
         linear_acceleration =
             solve_bordered(coupling, solution, known_linear, added, other, iterations)?;
         added_mass = Some(added);
     } else if free || estimate {
-        let (responses, response_forces) = coupling.responses(refresh, free, iterations)?;
+        let (responses, response_forces) = coupling.responses(refresh, iterations)?;
         let base_force = coupling.force(solution, true, &|w| frame.g_minus_a(w, known_linear));
         let added = added_mass_from_responses(response_forces);
         if free {
@@ -227,12 +227,7 @@ impl<'a> BodyCoupling<'a> {
     /// The pressure responses pₓ, p_y to unit body accelerations along x and y (their rows carry
     /// g − a_w = −e on the body and nothing else), warm-started from the stored ones and re-solved when
     /// `refresh`, and the forces they put on the body.
-    fn responses(
-        &self,
-        refresh: bool,
-        free: bool,
-        iterations: &mut u64,
-    ) -> Result<Responses, SimulationError> {
+    fn responses(&self, refresh: bool, iterations: &mut u64) -> Result<Responses, SimulationError> {
         let (ctx, inputs) = (self.ctx, self.inputs);
         let body_start = inputs.previous.body_start;
         // The responses try the Jacobi trial only where the main solve did without the multigrid
@@ -256,13 +251,10 @@ impl<'a> BodyCoupling<'a> {
                 .collect();
             let mut iterations = 0;
             if refresh {
-                // A free body needs the responses only to close Newton's law (see
-                // `response_tolerance`); a prescribed body reports them as its added mass.
-                let tolerance = if free {
-                    ctx.numerics.response_tolerance
-                } else {
-                    ctx.numerics.ppe_tolerance
-                };
+                // A free body needs the responses only to close Newton's law, a prescribed body
+                // reports their forces as its added mass: in both, `response_tolerance` moves the
+                // added mass by far less than its discretisation error (see the key).
+                let tolerance = ctx.numerics.response_tolerance;
                 let nf = inputs.divergence.len();
                 let rhs = self
                     .system
@@ -289,7 +281,7 @@ impl<'a> BodyCoupling<'a> {
         body: &mut BodyOutcome,
         iterations: &mut u64,
     ) -> Result<(), SimulationError> {
-        let (responses, response_forces) = self.responses(true, true, iterations)?;
+        let (responses, response_forces) = self.responses(true, iterations)?;
         body.added_mass = Some(added_mass_from_responses(response_forces));
         body.responses = Some(responses.map(|r| self.per_particle(&r)));
         Ok(())
