@@ -160,10 +160,9 @@ pub const SCENE_KEYS: &[SceneKey] = &[
     key(
         "numerics.response_tolerance",
         "",
-        "relative residual of a body's two response solves (a free body's close Newton's law through the \
-         added mass, where their error enters only times the change of acceleration within a step; a \
-         prescribed body's give the added mass the FMU reports, moved by at most 8e-6 of itself at 1e-1 \
-         against 1e-5)",
+        "relative residual of a body's two response solves (a free body's close Newton's law through the added \
+         mass, their error entering only times the change of acceleration in a step; a prescribed body's give \
+         the added mass the FMU reports, moved by at most 8e-6 of itself at 1e-1 against 1e-5)",
     ),
     key(
         "numerics.artificial_viscosity",

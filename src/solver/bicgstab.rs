@@ -3,7 +3,14 @@
 use super::parallel::{dot, MIN_TASK_LEN};
 use super::preconditioner::Preconditioner;
 use super::sparse_matrix::SparseMatrix;
+use rayon::iter::MinLen;
 use rayon::prelude::*;
+use rayon::slice::IterMut;
+
+/// The entries of `v` for an element-wise update, in tasks of at least [`MIN_TASK_LEN`].
+fn tasks(v: &mut [f64]) -> MinLen<IterMut<'_, f64>> {
+    v.par_iter_mut().with_min_len(MIN_TASK_LEN)
+}
 
 /// How a solve ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,10 +59,7 @@ pub fn solve_operator(
     let scale = if b_norm > 0.0 { b_norm } else { 1.0 };
     let mut r = vec![0.0; n];
     a(x, &mut r);
-    r.par_iter_mut()
-        .with_min_len(MIN_TASK_LEN)
-        .zip(b)
-        .for_each(|(ri, bi)| *ri = bi - *ri);
+    tasks(&mut r).zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
     let residual = dot(&r, &r).sqrt() / scale;
     if residual <= tolerance || n == 0 {
         return SolveReport {
@@ -95,8 +99,7 @@ pub fn solve_operator(
         }
         let beta = (rho_new / rho) * (alpha / omega);
         rho = rho_new;
-        p.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
+        tasks(&mut p)
             .zip(&r)
             .zip(&v)
             .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
@@ -115,16 +118,10 @@ pub fn solve_operator(
         }
         alpha = rho / denominator;
         // s = r − αv, stored in r.
-        r.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
-            .zip(&v)
-            .for_each(|(ri, vi)| *ri -= alpha * vi);
+        tasks(&mut r).zip(&v).for_each(|(ri, vi)| *ri -= alpha * vi);
         let s_norm = dot(&r, &r).sqrt() / scale;
         if s_norm <= tolerance {
-            x.par_iter_mut()
-                .with_min_len(MIN_TASK_LEN)
-                .zip(&y)
-                .for_each(|(xi, yi)| *xi += alpha * yi);
+            tasks(x).zip(&y).for_each(|(xi, yi)| *xi += alpha * yi);
             return SolveReport {
                 iterations: iteration,
                 relative_residual: s_norm,
@@ -135,15 +132,11 @@ pub fn solve_operator(
         a(&z, &mut t);
         let tt = dot(&t, &t);
         omega = if tt > 0.0 { dot(&t, &r) / tt } else { 0.0 };
-        x.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
+        tasks(x)
             .zip(&y)
             .zip(&z)
             .for_each(|((xi, yi), zi)| *xi += alpha * yi + omega * zi);
-        r.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
-            .zip(&t)
-            .for_each(|(ri, ti)| *ri -= omega * ti);
+        tasks(&mut r).zip(&t).for_each(|(ri, ti)| *ri -= omega * ti);
         let residual = dot(&r, &r).sqrt() / scale;
         if residual <= tolerance {
             return SolveReport {
