@@ -157,10 +157,11 @@ def test_force_history_does_not_depend_on_the_communication_step(make_slave):
             if name.startswith("force_mean"):
                 continue  # a mean over the communication step: 1 ms against 5 ms by definition
             if name == "added_mass":
-                # Estimated at each communication step's end by a pressure solve warm-started from the
-                # previous estimate (1 ms or 5 ms earlier): equal to the solver's tolerance, not to the bit
-                # (measured at ppe_tolerance 1e-5: 5e-9 relative).
-                assert abs(x - y) <= 1e-5 * max(abs(x), 1.0), (t, name, x, y)
+                # Estimated at each communication step's end by two response solves warm-started from the
+                # previous estimate (1 ms or 5 ms earlier), to numerics.response_tolerance: equal to what
+                # that tolerance leaves, not to the bit (measured: 4.2e-5 relative at 0.1, the default;
+                # 5e-9 at 1e-5), far below the estimate's discretisation error (5-15 %).
+                assert abs(x - y) <= 1e-4 * max(abs(x), 1.0), (t, name, x, y)
                 continue
             assert abs(x - y) <= 1e-10 * max(abs(x), 1.0), (t, name, x, y)
     # The substeps of five 1 ms steps add up to those of one 5 ms step.
