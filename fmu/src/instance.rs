@@ -211,6 +211,24 @@ impl Instance {
         Ok(self.store.string(Self::variable(vr, "String")?).clone())
     }
 
+    /// The strings of `refs` kept in the instance (the pointers given out stay valid until the next
+    /// string getter call) and their pointers written to `out`, one per reference.
+    pub fn get_strings_into(
+        &mut self,
+        refs: &[u32],
+        out: &mut [*const std::ffi::c_char],
+    ) -> Result<(), FmuError> {
+        let strings = refs
+            .iter()
+            .map(|r| self.get_string(*r))
+            .collect::<Result<Vec<_>, _>>()?;
+        self.string_results = strings;
+        for (s, o) in self.string_results.iter().zip(out.iter_mut()) {
+            *o = s.as_ptr();
+        }
+        Ok(())
+    }
+
     // ----- life cycle ------------------------------------------------------------------------------
 
     pub fn setup_experiment(

@@ -89,13 +89,7 @@ fn xml_with_guid(guid: &str) -> String {
     write_unit_definitions(&mut x);
     write_log_categories(&mut x);
 
-    let e = &DEFAULT_EXPERIMENT;
-    writeln!(
-        x,
-        "  <DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\" stepSize=\"{:?}\"/>",
-        e.start_time, e.stop_time, e.step_size
-    )
-    .unwrap();
+    write_default_experiment(&mut x);
 
     x.push_str("  <ModelVariables>\n");
     for (k, v) in VARIABLES.iter().enumerate() {
@@ -145,6 +139,17 @@ fn xml_with_guid(guid: &str) -> String {
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
     x.push_str("</fmiModelDescription>\n");
     x
+}
+
+/// The DefaultExperiment element (the same in FMI 2 and 3).
+pub(crate) fn write_default_experiment(x: &mut String) {
+    let e = &DEFAULT_EXPERIMENT;
+    writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\" stepSize=\"{:?}\"/>",
+        e.start_time, e.stop_time, e.step_size
+    )
+    .unwrap();
 }
 
 /// The UnitDefinitions element (the same in FMI 2 and 3).

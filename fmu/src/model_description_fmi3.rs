@@ -9,10 +9,10 @@
 
 use crate::directional_derivative::{DIFFERENTIATED_OUTPUTS, DIFFERENTIATION_INPUTS};
 use crate::model_description::{
-    guid_of, write_log_categories, write_unit_definitions, xml_escape, MODEL_IDENTIFIER,
-    MODEL_SUMMARY,
+    guid_of, write_default_experiment, write_log_categories, write_unit_definitions, xml_escape,
+    MODEL_IDENTIFIER, MODEL_SUMMARY,
 };
-use crate::variables::{Causality, Variable, VariableType, DEFAULT_EXPERIMENT, VARIABLES};
+use crate::variables::{Causality, Variable, VariableType, VARIABLES};
 use std::fmt::Write;
 
 const TOKEN_PLACEHOLDER: &str = "@INSTANTIATION_TOKEN@";
@@ -60,13 +60,7 @@ fn xml_with_token(token: &str) -> String {
     .unwrap();
     write_unit_definitions(&mut x);
     write_log_categories(&mut x);
-    let e = &DEFAULT_EXPERIMENT;
-    writeln!(
-        x,
-        "  <DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\" stepSize=\"{:?}\"/>",
-        e.start_time, e.stop_time, e.step_size
-    )
-    .unwrap();
+    write_default_experiment(&mut x);
     x.push_str("  <ModelVariables>\n");
     writeln!(
         x,

@@ -1,16 +1,9 @@
 //! BiCGSTAB with a Jacobi preconditioner (van der Vorst 1992), for the non-symmetric pressure system.
 
-use super::parallel::{dot, MIN_TASK_LEN};
+use super::parallel::{dot, tasks};
 use super::preconditioner::Preconditioner;
 use super::sparse_matrix::SparseMatrix;
-use rayon::iter::MinLen;
 use rayon::prelude::*;
-use rayon::slice::IterMut;
-
-/// The entries of `v` for an element-wise update, in tasks of at least [`MIN_TASK_LEN`].
-fn tasks(v: &mut [f64]) -> MinLen<IterMut<'_, f64>> {
-    v.par_iter_mut().with_min_len(MIN_TASK_LEN)
-}
 
 /// How a solve ended.
 #[derive(Clone, Copy, Debug, PartialEq)]

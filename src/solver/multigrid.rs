@@ -30,7 +30,7 @@
 
 use super::aggregation::aggregate_by_cells;
 use super::dense_lu::DenseLu;
-use super::parallel::{dot, MIN_TASK_LEN};
+use super::parallel::{dot, tasks};
 use super::sparse_matrix::SparseMatrix;
 use super::sparse_product::{self, CsrMatrix};
 use nalgebra::Vector2;
@@ -119,8 +119,7 @@ fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
     let mut lambda = 0.0;
     for _ in 0..POWER_ITERATIONS {
         a.multiply(&v, &mut av);
-        av.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
+        tasks(&mut av)
             .zip(&inverse_diagonal)
             .for_each(|(x, d)| *x *= d);
         let norm = dot(&av, &av).sqrt();
@@ -129,10 +128,7 @@ fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
             break;
         }
         lambda = norm / v_norm;
-        v.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
-            .zip(&av)
-            .for_each(|(x, y)| *x = y / norm);
+        tasks(&mut v).zip(&av).for_each(|(x, y)| *x = y / norm);
     }
     let lambda = 1.1 * lambda;
     let omega = if lambda > 0.0 {
@@ -225,8 +221,7 @@ impl Multigrid {
         let n = b.len();
         let w = &next.smoother_weight;
         // First sweep from x = 0: x = ω D⁻¹ b.
-        x.par_iter_mut()
-            .with_min_len(MIN_TASK_LEN)
+        tasks(x)
             .zip(b)
             .zip(w)
             .for_each(|((xi, bi), wi)| *xi = wi * bi);
@@ -251,16 +246,12 @@ impl Multigrid {
 /// r = b − A x.
 fn residual_of(a: &SparseMatrix, b: &[f64], x: &[f64], r: &mut [f64]) {
     a.multiply(x, r);
-    r.par_iter_mut()
-        .with_min_len(MIN_TASK_LEN)
-        .zip(b)
-        .for_each(|(ri, bi)| *ri = bi - *ri);
+    tasks(r).zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
 }
 
 /// x += w ∘ r.
 fn add_weighted(x: &mut [f64], w: &[f64], r: &[f64]) {
-    x.par_iter_mut()
-        .with_min_len(MIN_TASK_LEN)
+    tasks(x)
         .zip(w)
         .zip(r)
         .for_each(|((xi, wi), ri)| *xi += wi * ri);

@@ -15,6 +15,11 @@ pub const CHUNK: usize = 1024;
 /// hand-over to a sleeping thread of the pool costs more. The arithmetic per element is the same.
 pub const MIN_TASK_LEN: usize = 4096;
 
+/// The entries of `v` for an element-wise update, in tasks of at least [`MIN_TASK_LEN`].
+pub fn tasks(v: &mut [f64]) -> rayon::iter::MinLen<rayon::slice::IterMut<'_, f64>> {
+    v.par_iter_mut().with_min_len(MIN_TASK_LEN)
+}
+
 /// Σᵢ f(i) for i in 0..n, bit-identical whatever the thread count.
 pub fn ordered_sum<F>(n: usize, f: F) -> f64
 where

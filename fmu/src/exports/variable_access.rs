@@ -107,14 +107,7 @@ pub unsafe extern "C" fn fmi2GetString(
                 output_array(value, nvr, "value")?,
             )
         };
-        let strings = refs
-            .iter()
-            .map(|r| instance.get_string(*r))
-            .collect::<Result<Vec<_>, _>>()?;
-        instance.string_results = strings;
-        for (s, o) in instance.string_results.iter().zip(out.iter_mut()) {
-            *o = s.as_ptr();
-        }
+        instance.get_strings_into(refs, out)?;
         Ok(Status::Ok)
     })
 }

@@ -209,14 +209,7 @@ pub unsafe extern "C" fn fmi3GetString(
                 output_array(values, nvr, "values")?,
             )
         };
-        let strings = refs
-            .iter()
-            .map(|r| i.get_string(*r))
-            .collect::<Result<Vec<_>, _>>()?;
-        i.string_results = strings;
-        for (s, o) in i.string_results.iter().zip(out.iter_mut()) {
-            *o = s.as_ptr();
-        }
+        i.get_strings_into(refs, out)?;
         Ok(Status::Ok)
     })
 }
