@@ -1,6 +1,6 @@
 //! BiCGSTAB with a Jacobi preconditioner (van der Vorst 1992), for the non-symmetric pressure system.
 
-use super::parallel::{dot, tasks};
+use super::parallel::{dot, tasks, update_pair_with_sums, update_with_sums};
 use super::preconditioner::Preconditioner;
 use super::sparse_matrix::SparseMatrix;
 use rayon::prelude::*;
@@ -25,7 +25,7 @@ pub fn solve(
     max_iterations: usize,
 ) -> SolveReport {
     solve_operator(
-        &|v, out| a.multiply(v, out),
+        a,
         &|r, z| preconditioner.apply(a, r, z),
         b,
         x,
@@ -37,10 +37,47 @@ pub fn solve(
 /// y = A v, or z = M⁻¹ r: an operator given by what it does to a vector.
 pub type Operator<'a> = dyn Fn(&[f64], &mut [f64]) + 'a;
 
-/// [`solve`] for an operator and a preconditioner given as functions (a system with more unknowns than
-/// a sparse matrix holds, such as the pressure bordered by the body's acceleration).
+/// The system's operator A, which BiCGSTAB applies twice an iteration, each time followed by dot
+/// products of the result.
+pub trait LinearOperator {
+    /// out = A v.
+    fn apply(&self, v: &[f64], out: &mut [f64]);
+
+    /// out = A v and [out·u, out·out], the sums with the bits of [`dot`]. A sparse matrix does it in one
+    /// pass ([`SparseMatrix::multiply_with_dots`]).
+    fn apply_with_dots(&self, v: &[f64], out: &mut [f64], u: &[f64]) -> [f64; 2] {
+        self.apply(v, out);
+        [dot(out, u), dot(out, out)]
+    }
+}
+
+impl LinearOperator for SparseMatrix {
+    fn apply(&self, v: &[f64], out: &mut [f64]) {
+        self.multiply(v, out);
+    }
+
+    fn apply_with_dots(&self, v: &[f64], out: &mut [f64], u: &[f64]) -> [f64; 2] {
+        self.multiply_with_dots(v, out, u)
+    }
+}
+
+/// An operator given as a function (a system with more unknowns than a sparse matrix holds, such as the
+/// pressure bordered by the body's acceleration).
+pub struct FnOperator<'a>(pub &'a Operator<'a>);
+
+impl LinearOperator for FnOperator<'_> {
+    fn apply(&self, v: &[f64], out: &mut [f64]) {
+        (self.0)(v, out);
+    }
+}
+
+/// [`solve`] for any operator and a preconditioner given as a function.
+///
+/// Each vector update is fused with the dot products that follow it (one pass and one join instead of
+/// two or three: [`update_with_sums`]), every sum with the bits of [`dot`], so the iterates are those
+/// of the unfused recurrence.
 pub fn solve_operator(
-    a: &Operator,
+    a: &dyn LinearOperator,
     preconditioner: &Operator,
     b: &[f64],
     x: &mut [f64],
@@ -51,7 +88,7 @@ pub fn solve_operator(
     let b_norm = dot(b, b).sqrt();
     let scale = if b_norm > 0.0 { b_norm } else { 1.0 };
     let mut r = vec![0.0; n];
-    a(x, &mut r);
+    a.apply(x, &mut r);
     tasks(&mut r).zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
     let residual = dot(&r, &r).sqrt() / scale;
     if residual <= tolerance || n == 0 {
@@ -70,9 +107,11 @@ pub fn solve_operator(
     let mut t = vec![0.0; n];
     let (mut rho, mut alpha, mut omega) = (1.0_f64, 1.0_f64, 1.0_f64);
     let mut done = 0;
+    // r̂·r of the current r when the last update computed it (None after r̂ changes).
+    let mut rho_next: Option<f64> = None;
     for iteration in 1..=max_iterations {
         done = iteration;
-        let mut rho_new = dot(&r_hat, &r);
+        let mut rho_new = rho_next.take().unwrap_or_else(|| dot(&r_hat, &r));
         if (rho_new.abs() < 1e-30 * dot(&r, &r) || omega == 0.0)
             && restarts < 20
             && rho_new.is_finite()
@@ -97,8 +136,7 @@ pub fn solve_operator(
             .zip(&v)
             .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
         preconditioner(&p, &mut y);
-        a(&y, &mut v);
-        let denominator = dot(&r_hat, &v);
+        let [denominator, _] = a.apply_with_dots(&y, &mut v, &r_hat);
         if denominator == 0.0 || !denominator.is_finite() {
             if restarts < 20 {
                 // r̂ ⟂ Ap: restart from the current residual rather than give up.
@@ -111,8 +149,11 @@ pub fn solve_operator(
         }
         alpha = rho / denominator;
         // s = r − αv, stored in r.
-        tasks(&mut r).zip(&v).for_each(|(ri, vi)| *ri -= alpha * vi);
-        let s_norm = dot(&r, &r).sqrt() / scale;
+        let [s_squared] = update_with_sums(&mut r, |i, ri| {
+            *ri -= alpha * v[i];
+            [*ri * *ri]
+        });
+        let s_norm = s_squared.sqrt() / scale;
         if s_norm <= tolerance {
             tasks(x).zip(&y).for_each(|(xi, yi)| *xi += alpha * yi);
             return SolveReport {
@@ -122,15 +163,15 @@ pub fn solve_operator(
             };
         }
         preconditioner(&r, &mut z);
-        a(&z, &mut t);
-        let tt = dot(&t, &t);
-        omega = if tt > 0.0 { dot(&t, &r) / tt } else { 0.0 };
-        tasks(x)
-            .zip(&y)
-            .zip(&z)
-            .for_each(|((xi, yi), zi)| *xi += alpha * yi + omega * zi);
-        tasks(&mut r).zip(&t).for_each(|(ri, ti)| *ri -= omega * ti);
-        let residual = dot(&r, &r).sqrt() / scale;
+        let [tr, tt] = a.apply_with_dots(&z, &mut t, &r);
+        omega = if tt > 0.0 { tr / tt } else { 0.0 };
+        let [r_squared, r_hat_r] = update_pair_with_sums(x, &mut r, |i, xi, ri| {
+            *xi += alpha * y[i] + omega * z[i];
+            *ri -= omega * t[i];
+            [*ri * *ri, r_hat[i] * *ri]
+        });
+        rho_next = Some(r_hat_r);
+        let residual = r_squared.sqrt() / scale;
         if residual <= tolerance {
             return SolveReport {
                 iterations: iteration,
@@ -140,7 +181,7 @@ pub fn solve_operator(
         }
     }
     // Recompute the true residual: the recursive one can drift after a breakdown.
-    a(x, &mut t);
+    a.apply(x, &mut t);
     let true_residual = super::parallel::ordered_sum(n, |i| (b[i] - t[i]).powi(2)).sqrt() / scale;
     SolveReport {
         iterations: done,

@@ -225,34 +225,27 @@ impl Multigrid {
             .zip(b)
             .zip(w)
             .for_each(|((xi, bi), wi)| *xi = wi * bi);
-        let mut residual = vec![0.0; n];
+        // Each sweep x ← x + ω D⁻¹ (b − A x) and each residual is one pass over the rows
+        // (`SparseMatrix::jacobi_sweep`, `SparseMatrix::residual`): the bits of a product, a
+        // subtraction and an update, in a third of the passes.
+        let mut scratch = vec![0.0; n];
         for _ in 1..self.sweeps {
-            residual_of(a, b, x, &mut residual);
-            add_weighted(x, w, &residual);
+            smooth(a, b, w, x, &mut scratch);
         }
-        residual_of(a, b, x, &mut residual);
+        a.residual(b, x, &mut scratch);
         let mut coarse_b = vec![0.0; next.matrix.rows()];
-        next.restrictor.multiply(&residual, &mut coarse_b);
+        next.restrictor.multiply(&scratch, &mut coarse_b);
         let mut coarse_x = vec![0.0; next.matrix.rows()];
         self.cycle(level + 1, &next.matrix, &coarse_b, &mut coarse_x);
         next.prolongator.multiply_add(&coarse_x, x);
         for _ in 0..self.sweeps {
-            residual_of(a, b, x, &mut residual);
-            add_weighted(x, w, &residual);
+            smooth(a, b, w, x, &mut scratch);
         }
     }
 }
 
-/// r = b − A x.
-fn residual_of(a: &SparseMatrix, b: &[f64], x: &[f64], r: &mut [f64]) {
-    a.multiply(x, r);
-    tasks(r).zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
-}
-
-/// x += w ∘ r.
-fn add_weighted(x: &mut [f64], w: &[f64], r: &[f64]) {
-    tasks(x)
-        .zip(w)
-        .zip(r)
-        .for_each(|((xi, wi), ri)| *xi += wi * ri);
+/// One damped-Jacobi sweep of `x` in place, through `scratch` (Jacobi reads the old x in every row).
+fn smooth(a: &SparseMatrix, b: &[f64], w: &[f64], x: &mut [f64], scratch: &mut [f64]) {
+    a.jacobi_sweep(b, x, w, scratch);
+    tasks(x).zip(&*scratch).for_each(|(xi, si)| *xi = *si);
 }

@@ -46,3 +46,68 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     debug_assert_eq!(a.len(), b.len());
     ordered_sum(a.len(), |i| a[i] * b[i])
 }
+
+/// Applies `update(i, &mut v[i])` to every entry of `v` and returns the sums of the `K` terms it
+/// returns, each summed as [`ordered_sum`] sums (chunks of [`CHUNK`] in index order, the chunk sums in
+/// chunk order), so the bits equal an update pass followed by `K` [`ordered_sum`]s of the updated
+/// entries: one pass over memory and one join instead of `K + 1`.
+pub fn update_with_sums<const K: usize, F>(v: &mut [f64], update: F) -> [f64; K]
+where
+    F: Fn(usize, &mut f64) -> [f64; K] + Sync,
+{
+    let partial: Vec<[f64; K]> = v
+        .par_chunks_mut(CHUNK)
+        .with_min_len(MIN_TASK_LEN / CHUNK)
+        .enumerate()
+        .map(|(c, chunk)| chunk_sums(c * CHUNK, chunk, |i, vi| update(i, vi)))
+        .collect();
+    ordered_total(&partial)
+}
+
+/// [`update_with_sums`] for two vectors updated together: `update(i, &mut a[i], &mut b[i])`.
+pub fn update_pair_with_sums<const K: usize, F>(a: &mut [f64], b: &mut [f64], update: F) -> [f64; K]
+where
+    F: Fn(usize, &mut f64, &mut f64) -> [f64; K] + Sync,
+{
+    debug_assert_eq!(a.len(), b.len());
+    let partial: Vec<[f64; K]> = a
+        .par_chunks_mut(CHUNK)
+        .zip(b.par_chunks_mut(CHUNK))
+        .with_min_len(MIN_TASK_LEN / CHUNK)
+        .enumerate()
+        .map(|(c, (ca, cb))| {
+            let start = c * CHUNK;
+            let mut s = [0.0; K];
+            for (k, (ai, bi)) in ca.iter_mut().zip(cb.iter_mut()).enumerate() {
+                let terms = update(start + k, ai, bi);
+                for (sum, term) in s.iter_mut().zip(terms) {
+                    *sum += term;
+                }
+            }
+            s
+        })
+        .collect();
+    ordered_total(&partial)
+}
+
+/// The `K` sums of one chunk starting at index `start`, in index order (as [`ordered_sum`]'s chunks).
+#[inline]
+pub fn chunk_sums<const K: usize>(
+    start: usize,
+    chunk: &mut [f64],
+    update: impl Fn(usize, &mut f64) -> [f64; K],
+) -> [f64; K] {
+    let mut s = [0.0; K];
+    for (k, vi) in chunk.iter_mut().enumerate() {
+        let terms = update(start + k, vi);
+        for (sum, term) in s.iter_mut().zip(terms) {
+            *sum += term;
+        }
+    }
+    s
+}
+
+/// The chunk sums added in chunk order, as [`ordered_sum`] adds them.
+pub fn ordered_total<const K: usize>(partial: &[[f64; K]]) -> [f64; K] {
+    std::array::from_fn(|k| partial.iter().map(|p| p[k]).sum::<f64>())
+}

@@ -1,5 +1,6 @@
 //! A compressed-sparse-row matrix with a parallel, deterministic product.
 
+use super::parallel::{chunk_sums, ordered_total, CHUNK};
 use rayon::prelude::*;
 
 /// Square sparse matrix in CSR form.
@@ -21,19 +22,56 @@ impl SparseMatrix {
         self.value.len()
     }
 
-    /// y = A x. Each row is summed in its stored order, so the result does not depend on threads. Rows
-    /// go to the threads in blocks of `ROWS_PER_TASK`: one task per row cost more in scheduling than the
-    /// ~35 products of a row.
+    /// y = A x. Each row is summed in its stored order, so the result does not depend on threads.
     pub fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        self.rows_into(x, y, |_, ax| ax);
+    }
+
+    /// r = b − A x in one pass (the bits of [`Self::multiply`] followed by the subtraction).
+    pub fn residual(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
+        self.rows_into(x, r, |row, ax| b[row] - ax);
+    }
+
+    /// One damped-Jacobi sweep into `out`: outᵢ = xᵢ + wᵢ (bᵢ − (A x)ᵢ), in one pass (the bits of the
+    /// residual followed by xᵢ += wᵢ rᵢ).
+    pub fn jacobi_sweep(&self, b: &[f64], x: &[f64], w: &[f64], out: &mut [f64]) {
+        self.rows_into(x, out, |row, ax| x[row] + w[row] * (b[row] - ax));
+    }
+
+    /// y = A x and [Σᵢ yᵢ uᵢ, Σᵢ yᵢ²] in one pass, each sum with the bits of
+    /// [`super::parallel::dot`]: BiCGSTAB needs the product's dot products right after it.
+    pub fn multiply_with_dots(&self, x: &[f64], y: &mut [f64], u: &[f64]) -> [f64; 2] {
+        let partial: Vec<[f64; 2]> = y
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(c, out)| {
+                chunk_sums(c * CHUNK, out, |row, y_row| {
+                    *y_row = self.row_times(row, x);
+                    [*y_row * u[row], *y_row * *y_row]
+                })
+            })
+            .collect();
+        ordered_total(&partial)
+    }
+
+    /// Row `row` of A times x.
+    #[inline]
+    fn row_times(&self, row: usize, x: &[f64]) -> f64 {
+        let (s, e) = (self.row_start[row], self.row_start[row + 1]);
+        row_dot(&self.column[s..e], &self.value[s..e], x)
+    }
+
+    /// outᵢ = f(i, (A x)ᵢ) for every row, rows to the threads in blocks of `ROWS_PER_TASK`: one task
+    /// per row cost more in scheduling than the ~35 products of a row.
+    fn rows_into(&self, x: &[f64], out: &mut [f64], f: impl Fn(usize, f64) -> f64 + Sync) {
         const ROWS_PER_TASK: usize = 512;
-        y.par_chunks_mut(ROWS_PER_TASK)
+        out.par_chunks_mut(ROWS_PER_TASK)
             .enumerate()
             .for_each(|(chunk, out)| {
                 let first = chunk * ROWS_PER_TASK;
                 for (offset, y_row) in out.iter_mut().enumerate() {
                     let row = first + offset;
-                    let (s, e) = (self.row_start[row], self.row_start[row + 1]);
-                    *y_row = row_dot(&self.column[s..e], &self.value[s..e], x);
+                    *y_row = f(row, self.row_times(row, x));
                 }
             });
     }

@@ -15,7 +15,7 @@
 
 use super::body_coupling::BodyCoupling;
 use crate::error::SimulationError;
-use crate::solver::bicgstab::solve_operator;
+use crate::solver::bicgstab::{solve_operator, FnOperator};
 use nalgebra::{Matrix2, Vector2};
 
 /// Solves the bordered system from the warm start `solution` (pressure unknowns) and `a0` (the
@@ -103,7 +103,7 @@ pub fn solve_bordered(
     };
     let tolerance = ctx.numerics.ppe_tolerance;
     let report = solve_operator(
-        &apply,
+        &FnOperator(&apply),
         &precondition,
         &rhs,
         &mut x,

@@ -204,7 +204,7 @@ impl<'a> PressureSolver<'a> {
         // after the residual check and pays no set-up. The arithmetic is that of `bicgstab::solve`.
         let matrix = &self.system.matrix;
         let report = bicgstab::solve_operator(
-            &|v, out| matrix.multiply(v, out),
+            matrix,
             &|r, z| self.preconditioner().apply(matrix, r, z),
             rhs,
             x,
