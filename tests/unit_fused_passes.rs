@@ -42,7 +42,7 @@ const SIZES: [usize; 5] = [1, 1000, 1024, 5000, 20_011];
 fn an_update_with_its_sums_has_the_bits_of_the_update_then_the_sums() {
     for n in SIZES {
         let (v, w) = (vector(n, 0.1), vector(n, 0.7));
-        let alpha = 0.318_309_886;
+        let alpha = 0.417_321_9;
         let mut plain = v.clone();
         plain.iter_mut().zip(&w).for_each(|(a, b)| *a -= alpha * b);
         let expected = [dot(&plain, &plain), dot(&w, &plain)];
