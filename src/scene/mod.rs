@@ -1,11 +1,13 @@
 //! Scene files: what to simulate (fluid, basin, body, numerics, run), read from TOML and checked.
 
+mod key_markdown;
 mod key_reference;
 mod overrides;
 mod scene_definition;
 mod validation;
 
-pub use key_reference::{default_text, scene_keys_markdown, SceneKey, SCENE_KEYS};
+pub use key_markdown::{default_text, scene_keys_markdown};
+pub use key_reference::{SceneKey, SCENE_KEYS};
 pub use overrides::apply_override;
 pub use scene_definition::*;
 pub use validation::highest_body_centre;

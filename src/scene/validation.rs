@@ -152,6 +152,11 @@ fn check_solver_settings(n: &Numerics) -> Result<(), SceneError> {
         "numerics.response_tolerance",
     )?;
     require(
+        (0.0..1.0).contains(&n.response_force_tolerance),
+        "numerics.response_force_tolerance",
+        format!("must be in [0, 1), got {}", n.response_force_tolerance),
+    )?;
+    require(
         (1..=64).contains(&n.ilu_blocks),
         "numerics.ilu_blocks",
         format!("must be from 1 to 64, got {}", n.ilu_blocks),

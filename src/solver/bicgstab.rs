@@ -84,6 +84,29 @@ pub fn solve_operator(
     tolerance: f64,
     max_iterations: usize,
 ) -> SolveReport {
+    solve_operator_until(
+        a,
+        preconditioner,
+        b,
+        x,
+        tolerance,
+        max_iterations,
+        &mut |_| false,
+    )
+}
+
+/// [`solve_operator`] that also stops, converged, when `enough(x)` says so after an iteration: for a
+/// solve whose use is one functional of x (the force of a body's response), met long before the
+/// residual's tolerance.
+pub fn solve_operator_until(
+    a: &dyn LinearOperator,
+    preconditioner: &Operator,
+    b: &[f64],
+    x: &mut [f64],
+    tolerance: f64,
+    max_iterations: usize,
+    enough: &mut dyn FnMut(&[f64]) -> bool,
+) -> SolveReport {
     let n = b.len();
     let b_norm = dot(b, b).sqrt();
     let scale = if b_norm > 0.0 { b_norm } else { 1.0 };
@@ -172,7 +195,7 @@ pub fn solve_operator(
         });
         rho_next = Some(r_hat_r);
         let residual = r_squared.sqrt() / scale;
-        if residual <= tolerance {
+        if residual <= tolerance || enough(x) {
             return SolveReport {
                 iterations: iteration,
                 relative_residual: residual,

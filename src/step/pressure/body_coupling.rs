@@ -259,7 +259,24 @@ impl<'a> BodyCoupling<'a> {
                 let rhs = self
                     .system
                     .right_hand_side(nf, ctx.rest_density, false, gma);
-                iterations = self.solver.solve_with(&rhs, &mut x, tolerance, trial)?;
+                // What a free body uses of a response is its force (the added mass) and the field
+                // times the change of acceleration within the step: stop once an iteration moves the
+                // force by less than `response_force_tolerance` of it. A prescribed body's estimate is
+                // an output (the FMU's `added_mass` and derivatives): the residual alone ends it.
+                let force_tolerance = match self.frame.body.motion {
+                    BodyMotion::Free => ctx.numerics.response_force_tolerance,
+                    _ => 0.0,
+                };
+                let mut last = self.force(&x, false, &gma);
+                let mut enough = |field: &[f64]| {
+                    let force = self.force(field, false, &gma);
+                    let moved = (force - last).norm();
+                    last = force;
+                    moved <= force_tolerance * force.norm()
+                };
+                iterations =
+                    self.solver
+                        .solve_until(&rhs, &mut x, tolerance, trial, &mut enough)?;
             }
             let force = self.force(&x, false, &gma);
             Ok((x, force, iterations))

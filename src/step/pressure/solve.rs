@@ -181,6 +181,19 @@ impl<'a> PressureSolver<'a> {
         tolerance: f64,
         trial: bool,
     ) -> Result<u64, SimulationError> {
+        self.solve_until(rhs, x, tolerance, trial, &mut |_| false)
+    }
+
+    /// [`Self::solve_with`], the multigrid's BiCGSTAB also stopping when `enough(x)` says so after an
+    /// iteration ([`bicgstab::solve_operator_until`]).
+    pub fn solve_until(
+        &self,
+        rhs: &[f64],
+        x: &mut [f64],
+        tolerance: f64,
+        trial: bool,
+        enough: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> Result<u64, SimulationError> {
         let mut trial_iterations = 0;
         if let Some(jacobi) = self.jacobi.as_ref().filter(|_| trial) {
             let mut trial = x.to_vec();
@@ -203,13 +216,14 @@ impl<'a> PressureSolver<'a> {
         // that already meets the tolerance (still water's main solve, a held body's responses) returns
         // after the residual check and pays no set-up. The arithmetic is that of `bicgstab::solve`.
         let matrix = &self.system.matrix;
-        let report = bicgstab::solve_operator(
+        let report = bicgstab::solve_operator_until(
             matrix,
             &|r, z| self.preconditioner().apply(matrix, r, z),
             rhs,
             x,
             tolerance,
             self.max_iterations,
+            enough,
         );
 
         if report.converged {
