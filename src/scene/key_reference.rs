@@ -162,6 +162,13 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          mass, their error entering only times the change of acceleration in a step; a prescribed body's give \
          the added mass the FMU reports, moved by at most 8e-6 of itself at 1e-1 against 1e-5)",
     ),
+    key(
+        "numerics.separation_test_tolerance",
+        "",
+        "relative residual of a free body's solve that may be followed by another for separation (it \
+         tells which particles separate; tightened to `ppe_tolerance` with the same preconditioner when \
+         none does)",
+    ),
     key("numerics.response_force_tolerance", "", "a free body's response solve also stops when an \
          iteration moves its force on the body by at most this fraction of it (0: the residual alone)"),
     key(

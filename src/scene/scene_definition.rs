@@ -219,6 +219,11 @@ pub struct Numerics {
     /// iterations per step fall from 8.7 to 5.3 there, the penetration moves by ≤ 6e-6 m and the wall
     /// loads' 10 ms means by ≤ 0.12 % to 0.12 s (scripts/optimisation_log.md).
     pub response_force_tolerance: f64,
+    /// Relative residual of a free body's solve that may be followed by another for separation: it
+    /// decides only which particles separate, and is tightened to `ppe_tolerance` (with the same
+    /// preconditioner) when none does. `ppe_tolerance` or below: every solve to `ppe_tolerance`; a
+    /// prescribed body's always are (an FMU's force must not depend on its communication step).
+    pub separation_test_tolerance: f64,
     /// α of a numerical viscosity ν_a = α h c₀ between fluid particles, c₀ = √(g H₀) the gravity-wave speed
     /// of the initial water, added to ν in the Morris term (not against walls or the body, whose friction
     /// stays physical). It damps grid-scale shear modes that the approximate projection leaves undamped
@@ -298,6 +303,7 @@ impl Default for Numerics {
             body_coupling: BodyCoupling::Responses,
             response_tolerance: 1e-1,
             response_force_tolerance: 1e-3,
+            separation_test_tolerance: 1e-3,
             artificial_viscosity: 0.005,
             shifting: true,
             shifting_coefficient: 4.0,

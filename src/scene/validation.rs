@@ -151,6 +151,12 @@ fn check_solver_settings(n: &Numerics) -> Result<(), SceneError> {
         1.0,
         "numerics.response_tolerance",
     )?;
+    within_open(
+        n.separation_test_tolerance,
+        0.0,
+        1.0,
+        "numerics.separation_test_tolerance",
+    )?;
     require(
         (0.0..1.0).contains(&n.response_force_tolerance),
         "numerics.response_force_tolerance",

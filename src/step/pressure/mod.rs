@@ -15,7 +15,7 @@ pub use pass_data::{BodyOutcome, PressureInputs, PressureOutcome, PreviousStep};
 use super::{Pass, PassTimings, StepContext};
 use crate::error::SimulationError;
 use crate::scene::{BodyCoupling as BodyCouplingChoice, BodyMotion};
-use assembly::{assemble_anchored, PoissonInputs};
+use assembly::{assemble_anchored, PoissonInputs, PressureSystem};
 use body_coupling::{body_outcome, responses_due, BodyCoupling};
 use boundary_rows::BodyFrame;
 use nalgebra::Vector2;
@@ -143,7 +143,8 @@ fn bordered_body(ctx: &StepContext, previous: &PreviousStep) -> bool {
 /// (empty: this solve is the step's last).
 ///
 /// A solve that may be followed by another (separation) closes a free body's Newton's law with the
-/// stored pressure responses: it only decides which particles separate. The step's last solve
+/// stored pressure responses: it only decides which particles separate, first at a loose tolerance
+/// ([`first_tolerance`]). The step's last solve
 /// re-solves the responses when they are due (`numerics.added_mass_refresh`), so a step pays for one
 /// pair of response solves however many times separation re-solves its pressure.
 fn solve_with_given(
@@ -155,7 +156,6 @@ fn solve_with_given(
     timings: &mut PassTimings,
 ) -> Result<(PressureOutcome, Vec<usize>), SimulationError> {
     let nf = inputs.divergence.len();
-    let n = inputs.positions.len();
     let numerics = ctx.numerics;
     let (system, _, dirichlet_pressure) = timings.time(Pass::PressureAssembly, || {
         let poisson = poisson_inputs(ctx, inputs, given);
@@ -169,36 +169,26 @@ fn solve_with_given(
         .as_ref()
         .map_or(Vector2::zeros(), |f| f.known_acceleration());
     let bordered = bordered_body(ctx, &previous);
+    // Without stored responses (a free body's first step in the water) even a provisional solve
+    // solves them: closing Newton's law without the added mass would be the explicit coupling.
+    let stored = !previous.responses[0].is_empty();
+    let provisional = !bordered && may_separate.is_some() && stored && frame.is_some();
+    let free = frame
+        .as_ref()
+        .is_some_and(|f| f.body.motion == BodyMotion::Free);
+    let first_tolerance = first_tolerance(numerics, provisional && free);
+    let rhs = system.right_hand_side(nf, ctx.rest_density, true, |w| {
+        frame
+            .as_ref()
+            .map_or(ctx.gravity, |f| f.g_minus_a(w, known_linear))
+    });
+    let first = (!bordered).then_some(first_tolerance);
     let (solver, mut solution, mut iterations) = timings.time(Pass::PressureSolve, || {
-        let rhs = system.right_hand_side(nf, ctx.rest_density, true, |w| {
-            frame
-                .as_ref()
-                .map_or(ctx.gravity, |f| f.g_minus_a(w, known_linear))
-        });
-        let mut solution: Vec<f64> = system
-            .particle_of
-            .iter()
-            .map(|&p| warm[p as usize])
-            .collect();
-        let solver = PressureSolver::new(
-            &system,
-            inputs.positions,
-            inputs.basin_width,
-            ctx.kernels.search_radius(),
-            numerics,
-            ctx.time,
-            previous.last_iterations,
-        );
-        let iterations = if bordered {
-            0
-        } else {
-            solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)?
-        };
-        Ok::<_, SimulationError>((solver, solution, iterations))
+        first_solve(ctx, inputs, &system, &rhs, warm, first)
     })?;
     // Pressures back onto the particles.
     let pressure_of = |solution: &[f64]| {
-        let mut pressure = vec![0.0; n];
+        let mut pressure = vec![0.0; inputs.positions.len()];
         pressure[..nf].copy_from_slice(&dirichlet_pressure);
         for (u, &p) in system.particle_of.iter().enumerate() {
             pressure[p as usize] = solution[u];
@@ -228,11 +218,7 @@ fn solve_with_given(
         )
     });
     let due = responses_due(ctx, inputs, frame.body);
-    // Without stored responses (a free body's first step in the water) even a provisional solve
-    // solves them: closing Newton's law without the added mass would be the explicit coupling.
-    let stored = !previous.responses[0].is_empty();
-    let provisional = !bordered && may_separate.is_some() && stored;
-    let base = provisional.then(|| solution.clone());
+    let mut base = provisional.then(|| solution.clone());
     let mut body = timings.time(Pass::BodyLoad, || {
         body_outcome(
             &coupling,
@@ -242,7 +228,21 @@ fn solve_with_given(
         )
     })?;
     let mut pressure = pressure_of(&solution);
-    let separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
+    let mut separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
+    let tighten = separating.is_empty() && first_tolerance > numerics.ppe_tolerance;
+    if let Some(loose) = base.take_if(|_| tighten) {
+        // None separates at the loose tolerance: tighten, and test again.
+        solution = loose;
+        iterations += timings.time(Pass::PressureSolve, || {
+            solver.solve(&rhs, &mut solution, numerics.ppe_tolerance)
+        })?;
+        base = Some(solution.clone());
+        body = timings.time(Pass::BodyLoad, || {
+            body_outcome(&coupling, &mut solution, &mut iterations, false)
+        })?;
+        pressure = pressure_of(&solution);
+        separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
+    }
     if bordered && separating.is_empty() && due {
         // The step's last solve: the responses for the added mass reported and the next steps.
         timings.time(Pass::BodyLoad, || {
@@ -264,4 +264,49 @@ fn solve_with_given(
         separated: Vec::new(),
     };
     Ok((outcome, separating))
+}
+
+/// The solver of `system` and its solve from `warm` (one value per particle) to `tolerance`; none (0
+/// iterations) without a tolerance (a bordered body's, whose pressure is solved with its acceleration).
+fn first_solve<'a>(
+    ctx: &StepContext,
+    inputs: &PressureInputs,
+    system: &'a PressureSystem,
+    rhs: &[f64],
+    warm: &[f64],
+    tolerance: Option<f64>,
+) -> Result<(PressureSolver<'a>, Vec<f64>, u64), SimulationError> {
+    let mut solution: Vec<f64> = (system.particle_of.iter())
+        .map(|&p| warm[p as usize])
+        .collect();
+    let solver = PressureSolver::new(
+        system,
+        inputs.positions,
+        inputs.basin_width,
+        ctx.kernels.search_radius(),
+        ctx.numerics,
+        ctx.time,
+        inputs.previous.last_iterations,
+    );
+    let iterations = match tolerance {
+        Some(tolerance) => solver.solve(rhs, &mut solution, tolerance)?,
+        None => 0,
+    };
+    Ok((solver, solution, iterations))
+}
+
+/// The tolerance of a step's first solve of a system. A free body's provisional solve (one that may be
+/// followed by another for separation) needs only to tell which particles separate: it is solved to
+/// `separation_test_tolerance` first and tightened to `ppe_tolerance` (the same preconditioner, no new
+/// set-up) only when none does. A prescribed body's solves keep `ppe_tolerance`: whether one is
+/// provisional depends on whether its responses were estimated, that is on an FMU's communication step,
+/// and its force must not. Greenhow & Lin at dx 5 mm: 13.45 → 11.71 PPE iterations per step, the
+/// penetration within 3.6e-6 m of 1c82bb1 to 0.12 s (1e-2: 1.7e-4 m, not taken).
+fn first_tolerance(numerics: &crate::scene::Numerics, provisional: bool) -> f64 {
+    match provisional {
+        true => numerics
+            .ppe_tolerance
+            .max(numerics.separation_test_tolerance),
+        false => numerics.ppe_tolerance,
+    }
 }
