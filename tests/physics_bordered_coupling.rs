@@ -2,24 +2,8 @@
 //! (`numerics.body_coupling = "bordered"`, src/step/pressure/bordered_system.rs) against the responses'
 //! closure (the default): the Greenhow & Lin entry at dx = 10 mm to 0.12 s.
 
-use plunge::{Scene, Simulation};
-
-/// (t, penetration) at every step of the entry, and the pressure iterations, with `overrides`.
-fn entry(overrides: &[&str]) -> (Vec<(f64, f64)>, u64) {
-    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
-    let mut sets = vec!["numerics.dx=0.01".to_string()];
-    sets.extend(overrides.iter().map(|s| s.to_string()));
-    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
-    let mut sim = Simulation::new(scene).expect("simulation");
-    let depth = sim.scene().basin.water_depth;
-    let mut curve = vec![(0.0, depth - sim.body().unwrap().bottom())];
-    while sim.time() < 0.12 {
-        let dt = sim.stable_dt();
-        sim.step(dt).expect("step");
-        curve.push((sim.time(), depth - sim.body().unwrap().bottom()));
-    }
-    (curve, sim.state().ppe_iterations_total)
-}
+mod common;
+use common::entry_curve as entry;
 
 fn at(curve: &[(f64, f64)], t: f64) -> f64 {
     let k = curve.partition_point(|p| p.0 < t).clamp(1, curve.len() - 1);

@@ -6,19 +6,17 @@
 //! body where its pressure would fall below the atmosphere's it moved by 0.5 mm (docs/validation.md). The
 //! rule is opt-in; these tests switch it on and off explicitly.
 
+mod common;
+use common::greenhow_lin_dx10;
 use plunge::{Scene, Simulation};
 
 /// Penetration of the Greenhow & Lin entry at 0.12 s, dx = 10 mm, free stepping at Courant `cfl`,
 /// with the scene's settings changed by `overrides`.
 fn penetration_at_0_12_s(cfl: f64, overrides: &[&str]) -> f64 {
-    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
-    let mut sets = vec![
-        "numerics.dx=0.01".to_string(),
-        format!("numerics.cfl={cfl}"),
-    ];
-    sets.extend(overrides.iter().map(|s| s.to_string()));
-    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
-    let mut sim = Simulation::new(scene).expect("simulation");
+    let cfl = format!("numerics.cfl={cfl}");
+    let mut sets = vec![cfl.as_str()];
+    sets.extend_from_slice(overrides);
+    let mut sim = greenhow_lin_dx10(&sets);
     let depth = sim.scene().basin.water_depth;
     let bottom = |sim: &Simulation| {
         let b = sim.body().expect("a body");
@@ -115,11 +113,7 @@ fn with_separation_a_light_body_is_not_thrown_out_of_the_water() {
 /// The Greenhow & Lin entry at dx = 10 mm, Courant 0.2, to 0.12 s: the body's vertical load after each
 /// step (from 10 ms on), the penetration at the end and the PPE iterations of all steps.
 fn entry_loads(overrides: &[&str]) -> (Vec<f64>, f64, u64) {
-    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
-    let mut sets = vec!["numerics.dx=0.01".to_string()];
-    sets.extend(overrides.iter().map(|s| s.to_string()));
-    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
-    let mut sim = Simulation::new(scene).expect("simulation");
+    let mut sim = greenhow_lin_dx10(overrides);
     let depth = sim.scene().basin.water_depth;
     let mut loads = Vec::new();
     while sim.time() < 0.12 {

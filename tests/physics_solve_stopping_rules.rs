@@ -4,23 +4,12 @@
 //! Greenhow & Lin entry at dx = 10 mm to 0.12 s: the same trajectory as the residual's tolerances alone,
 //! with fewer iterations, and the same bits on one and two threads.
 
-use plunge::{Scene, Simulation};
+mod common;
 
 /// The penetration at every step of the entry, and the pressure iterations, with `overrides`.
 fn entry(overrides: &[&str]) -> (Vec<f64>, u64) {
-    let text = include_str!("../scenes/greenhow_lin_rho500.toml");
-    let mut sets = vec!["numerics.dx=0.01".to_string()];
-    sets.extend(overrides.iter().map(|s| s.to_string()));
-    let scene = Scene::from_toml_with_overrides(text, &sets).expect("scene");
-    let mut sim = Simulation::new(scene).expect("simulation");
-    let depth = sim.scene().basin.water_depth;
-    let mut curve = vec![depth - sim.body().unwrap().bottom()];
-    while sim.time() < 0.12 {
-        let dt = sim.stable_dt();
-        sim.step(dt).expect("step");
-        curve.push(depth - sim.body().unwrap().bottom());
-    }
-    (curve, sim.state().ppe_iterations_total)
+    let (curve, iterations) = common::entry_curve(overrides);
+    (curve.into_iter().map(|(_, h)| h).collect(), iterations)
 }
 
 #[test]

@@ -79,10 +79,7 @@ where
             let start = c * CHUNK;
             let mut s = [0.0; K];
             for (k, (ai, bi)) in ca.iter_mut().zip(cb.iter_mut()).enumerate() {
-                let terms = update(start + k, ai, bi);
-                for (sum, term) in s.iter_mut().zip(terms) {
-                    *sum += term;
-                }
+                add_terms(&mut s, update(start + k, ai, bi));
             }
             s
         })
@@ -99,12 +96,17 @@ pub fn chunk_sums<const K: usize>(
 ) -> [f64; K] {
     let mut s = [0.0; K];
     for (k, vi) in chunk.iter_mut().enumerate() {
-        let terms = update(start + k, vi);
-        for (sum, term) in s.iter_mut().zip(terms) {
-            *sum += term;
-        }
+        add_terms(&mut s, update(start + k, vi));
     }
     s
+}
+
+/// sₖ += termₖ for each of the `K` running sums of a chunk.
+#[inline(always)]
+fn add_terms<const K: usize>(s: &mut [f64; K], terms: [f64; K]) {
+    for (sum, term) in s.iter_mut().zip(terms) {
+        *sum += term;
+    }
 }
 
 /// The chunk sums added in chunk order, as [`ordered_sum`] adds them.

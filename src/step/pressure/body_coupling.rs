@@ -269,6 +269,9 @@ impl<'a> BodyCoupling<'a> {
                 };
                 let mut last = self.force(&x, false, &gma);
                 let mut enough = |field: &[f64]| {
+                    if force_tolerance <= 0.0 {
+                        return false;
+                    }
                     let force = self.force(field, false, &gma);
                     let moved = (force - last).norm();
                     last = force;
