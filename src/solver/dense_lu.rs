@@ -4,6 +4,7 @@
 use super::sparse_matrix::SparseMatrix;
 
 /// P A = L U of an n × n matrix, L unit lower and U upper stored in one row-major array.
+#[derive(Clone)]
 pub struct DenseLu {
     n: usize,
     lu: Vec<f64>,

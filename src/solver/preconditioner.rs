@@ -103,6 +103,23 @@ impl Preconditioner {
         }
     }
 
+    /// This preconditioner of `built_on` for `fine`, a matrix of mostly the same unknowns
+    /// (`old_of_new`, see [`Multigrid::carried_over`]), where it can be carried over: the multigrid's
+    /// hierarchy. Jacobi and ILU(0) are the matrix's own diagonal and factors: none (build them afresh).
+    pub fn carried_over(
+        &self,
+        built_on: &SparseMatrix,
+        old_of_new: &[u32],
+        fine: &SparseMatrix,
+    ) -> Option<Self> {
+        match self {
+            Self::Multigrid(mg) => Some(Self::Multigrid(Box::new(
+                mg.carried_over(built_on, old_of_new, fine),
+            ))),
+            Self::Jacobi(_) | Self::Ilu0(_) => None,
+        }
+    }
+
     /// z = M⁻¹ r for the matrix `a` it was built on.
     pub fn apply(&self, a: &SparseMatrix, r: &[f64], z: &mut [f64]) {
         match self {

@@ -85,6 +85,26 @@ impl CsrMatrix {
         }
     }
 
+    /// The matrix whose row i is row `source[i]` of this one, or empty where `source[i]` is `none`.
+    pub fn rows_of(&self, source: &[u32], none: u32) -> CsrMatrix {
+        let mut m = CsrMatrix {
+            row_start: Vec::with_capacity(source.len() + 1),
+            column: Vec::with_capacity(self.non_zeros()),
+            value: Vec::with_capacity(self.non_zeros()),
+            column_count: self.column_count,
+        };
+        m.row_start.push(0);
+        for &r in source {
+            if r != none {
+                let (s, e) = (self.row_start[r as usize], self.row_start[r as usize + 1]);
+                m.column.extend_from_slice(&self.column[s..e]);
+                m.value.extend_from_slice(&self.value[s..e]);
+            }
+            m.row_start.push(m.column.len());
+        }
+        m
+    }
+
     /// Mᵀ, by a counting sort on the columns: row j of Mᵀ lists the rows of M in increasing order.
     pub fn transpose(&self) -> CsrMatrix {
         let mut row_start = vec![0usize; self.column_count + 1];

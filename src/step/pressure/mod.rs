@@ -15,6 +15,7 @@ pub use pass_data::{BodyOutcome, PressureInputs, PressureOutcome, PreviousStep};
 use super::{Pass, PassTimings, StepContext};
 use crate::error::SimulationError;
 use crate::scene::{BodyCoupling as BodyCouplingChoice, BodyMotion};
+use crate::solver::preconditioner::Preconditioner;
 use assembly::{assemble_anchored, PoissonInputs, PressureSystem};
 use body_coupling::{body_outcome, responses_due, BodyCoupling};
 use boundary_rows::BodyFrame;
@@ -23,7 +24,7 @@ use separation::{
     dry_body_particles, reattaching_particles, separating_particles, BodyRing, GivenPressure,
     DRY_DISTANCE, MAX_SEPARATION_SOLVES,
 };
-use solve::PressureSolver;
+use solve::{CarriedPreconditioner, PressureSolver};
 
 /// Assembles the Poisson system, solves it (BiCGSTAB, warm start from last step's pressure) and
 /// measures the load on the body.
@@ -69,6 +70,7 @@ pub fn solve_pressure(
     let mut warm = previous.pressure.to_vec();
     let mut iterations = 0;
     let mut solve = 1;
+    let mut carried = None;
     loop {
         let changes = |pressure: &[f64]| {
             let body_start = previous.body_start;
@@ -81,8 +83,14 @@ pub fn solve_pressure(
             flips
         };
         let may_separate: Option<&SeparationTest> = (solve < solves).then_some(&changes);
-        let (mut outcome, flips) =
-            solve_with_given(ctx, inputs, &given, &warm, may_separate, timings)?;
+        let (mut outcome, flips, built) = solve_with_given(
+            ctx,
+            inputs,
+            &given,
+            (&warm, carried.as_ref()),
+            may_separate,
+            timings,
+        )?;
         iterations += outcome.iterations;
         if flips.is_empty() {
             outcome.iterations = iterations;
@@ -91,6 +99,7 @@ pub fn solve_pressure(
         }
         given.apply(&flips, &inputs.surface.pressure, memory);
         warm = outcome.pressure;
+        carried = built;
         solve += 1;
     }
 }
@@ -139,8 +148,9 @@ fn bordered_body(ctx: &StepContext, previous: &PreviousStep) -> bool {
 }
 
 /// One assembly, solve and body load with the given pressures of `given`, warm-started from `warm`
-/// (one value per particle), and the particles that separate in it when `may_separate` looks for them
-/// (empty: this solve is the step's last).
+/// (one value per particle) and preconditioned by the step's last system's, `carried`, carried over
+/// where it can be; the particles that separate in it when `may_separate` looks for them (empty: this
+/// solve is the step's last), and then this system's preconditioner for the next.
 ///
 /// A solve that may be followed by another (separation) closes a free body's Newton's law with the
 /// stored pressure responses: it only decides which particles separate, first at a loose tolerance
@@ -151,10 +161,10 @@ fn solve_with_given(
     ctx: &StepContext,
     inputs: &PressureInputs,
     given: &GivenPressure,
-    warm: &[f64],
+    (warm, carried): (&[f64], Option<&CarriedPreconditioner>),
     may_separate: Option<&SeparationTest>,
     timings: &mut PassTimings,
-) -> Result<(PressureOutcome, Vec<usize>), SimulationError> {
+) -> Result<SolveWithGiven, SimulationError> {
     let nf = inputs.divergence.len();
     let numerics = ctx.numerics;
     let (system, _, dirichlet_pressure) = timings.time(Pass::PressureAssembly, || {
@@ -184,17 +194,11 @@ fn solve_with_given(
     });
     let first = (!bordered).then_some(first_tolerance);
     let (solver, mut solution, mut iterations) = timings.time(Pass::PressureSolve, || {
-        first_solve(ctx, inputs, &system, &rhs, warm, first)
+        first_solve(ctx, inputs, &system, &rhs, (warm, carried), first)
     })?;
     // Pressures back onto the particles.
-    let pressure_of = |solution: &[f64]| {
-        let mut pressure = vec![0.0; inputs.positions.len()];
-        pressure[..nf].copy_from_slice(&dirichlet_pressure);
-        for (u, &p) in system.particle_of.iter().enumerate() {
-            pressure[p as usize] = solution[u];
-        }
-        pressure
-    };
+    let particles = inputs.positions.len();
+    let pressure_of = |x: &[f64]| particle_pressures(&system, x, &dirichlet_pressure, particles);
     let Some(frame) = &frame else {
         let pressure = pressure_of(&solution);
         let separating = may_separate.map_or(Vec::new(), |f| f(&pressure));
@@ -204,7 +208,8 @@ fn solve_with_given(
             body: None,
             separated: Vec::new(),
         };
-        return Ok((outcome, separating));
+        let preconditioner = solver.into_preconditioner();
+        return Ok(with_carried(outcome, separating, preconditioner, system));
     };
     let coupling = timings.time(Pass::BodyLoad, || {
         BodyCoupling::new(
@@ -263,7 +268,47 @@ fn solve_with_given(
         body: Some(body),
         separated: Vec::new(),
     };
-    Ok((outcome, separating))
+    drop(coupling);
+    let preconditioner = solver.into_preconditioner();
+    Ok(with_carried(outcome, separating, preconditioner, system))
+}
+
+/// The pressure of every particle: the given ones', then each unknown's from `solution`.
+fn particle_pressures(
+    system: &PressureSystem,
+    solution: &[f64],
+    given: &[f64],
+    particles: usize,
+) -> Vec<f64> {
+    let mut pressure = vec![0.0; particles];
+    pressure[..given.len()].copy_from_slice(given);
+    for (u, &p) in system.particle_of.iter().enumerate() {
+        pressure[p as usize] = solution[u];
+    }
+    pressure
+}
+
+/// What [`solve_with_given`] gives: the outcome, the particles that separate, and the preconditioner
+/// for the re-solve when some do.
+type SolveWithGiven = (PressureOutcome, Vec<usize>, Option<CarriedPreconditioner>);
+
+/// The outcome and the particles that separate, with the solver's preconditioner (and its system's
+/// matrix) for the step's next system: only when there is one (`separating` not empty), so that a
+/// step's last solve frees its hierarchy at once.
+fn with_carried(
+    outcome: PressureOutcome,
+    separating: Vec<usize>,
+    preconditioner: Option<Preconditioner>,
+    system: PressureSystem,
+) -> SolveWithGiven {
+    let carried = preconditioner
+        .filter(|_| !separating.is_empty())
+        .map(|preconditioner| CarriedPreconditioner {
+            preconditioner,
+            matrix: system.matrix,
+            particle_of: system.particle_of,
+        });
+    (outcome, separating, carried)
 }
 
 /// The solver of `system` and its solve from `warm` (one value per particle) to `tolerance`; none (0
@@ -273,13 +318,13 @@ fn first_solve<'a>(
     inputs: &PressureInputs,
     system: &'a PressureSystem,
     rhs: &[f64],
-    warm: &[f64],
+    (warm, carried): (&[f64], Option<&CarriedPreconditioner>),
     tolerance: Option<f64>,
 ) -> Result<(PressureSolver<'a>, Vec<f64>, u64), SimulationError> {
     let mut solution: Vec<f64> = (system.particle_of.iter())
         .map(|&p| warm[p as usize])
         .collect();
-    let solver = PressureSolver::new(
+    let mut solver = PressureSolver::new(
         system,
         inputs.positions,
         inputs.basin_width,
@@ -288,6 +333,9 @@ fn first_solve<'a>(
         ctx.time,
         inputs.previous.last_iterations,
     );
+    if let Some(carried) = carried {
+        solver.adopt(carried);
+    }
     let iterations = match tolerance {
         Some(tolerance) => solver.solve(rhs, &mut solution, tolerance)?,
         None => 0,

@@ -5,7 +5,7 @@ use crate::error::SimulationError;
 use crate::scene::Numerics;
 use crate::solver::bicgstab;
 use crate::solver::block_ilu;
-use crate::solver::multigrid::MultigridSettings;
+use crate::solver::multigrid::{MultigridSettings, NOT_CARRIED};
 use crate::solver::preconditioner::{Preconditioner, PreconditionerChoice, PreconditionerLayout};
 use crate::solver::sparse_matrix::SparseMatrix;
 use nalgebra::Vector2;
@@ -25,6 +25,14 @@ pub fn multigrid_settings(numerics: &Numerics) -> MultigridSettings {
         coarsest_size: MULTIGRID_COARSEST_SIZE,
         sweeps: numerics.multigrid_sweeps,
     }
+}
+
+/// A preconditioner built for one system of a step, kept for the next system of the same step.
+pub struct CarriedPreconditioner {
+    pub preconditioner: Preconditioner,
+    /// The matrix of the system it was built for, and the particle of each of its unknowns.
+    pub matrix: SparseMatrix,
+    pub particle_of: Vec<u32>,
 }
 
 /// The system's matrix with its preconditioner, built at most once a step and used for every
@@ -122,6 +130,35 @@ impl<'a> PressureSolver<'a> {
     /// first stored is kept. Both builds are the same bits, and neither waits on the other, so a
     /// thread of the pool that runs the other solve while it builds (rayon lets a waiting thread take
     /// queued work) cannot re-enter a build in progress.
+    /// Takes `carried`, the preconditioner of an earlier system of this step (the solve before a
+    /// separation re-solve), carried over to this system where it can be
+    /// ([`Preconditioner::carried_over`]) instead of a set-up afresh. A deterministic function of the
+    /// step's inputs, as the set-up is.
+    pub fn adopt(&mut self, carried: &CarriedPreconditioner) {
+        let bound = carried.particle_of.iter().map(|&p| p as usize + 1).max();
+        let mut old_unknown_of = vec![NOT_CARRIED; bound.unwrap_or(0)];
+        for (u, &p) in carried.particle_of.iter().enumerate() {
+            old_unknown_of[p as usize] = u as u32;
+        }
+        let old_of_new: Vec<u32> = (self.system.particle_of.iter())
+            .map(|&p| {
+                old_unknown_of
+                    .get(p as usize)
+                    .copied()
+                    .unwrap_or(NOT_CARRIED)
+            })
+            .collect();
+        let (built_on, fine) = (&carried.matrix, &self.system.matrix);
+        if let Some(p) = (carried.preconditioner).carried_over(built_on, &old_of_new, fine) {
+            let _ = self.preconditioner.set(p);
+        }
+    }
+
+    /// The preconditioner built by this solver's solves (none if none needed it).
+    pub fn into_preconditioner(self) -> Option<Preconditioner> {
+        self.preconditioner.into_inner()
+    }
+
     /// The system's matrix.
     pub fn matrix(&self) -> &SparseMatrix {
         &self.system.matrix

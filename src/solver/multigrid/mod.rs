@@ -28,6 +28,8 @@
 //! The number of cycles the Krylov method needs is close to independent of the resolution, where ILU(0)
 //! needs about twice the iterations for half the spacing (docs/benchmarks.md).
 
+mod carry;
+
 use super::aggregation::aggregate_by_cells;
 use super::dense_lu::DenseLu;
 use super::parallel::{dot, tasks};
@@ -49,9 +51,14 @@ pub struct MultigridSettings {
     pub sweeps: usize,
 }
 
+/// `Multigrid::carried_over`'s mark of an unknown that the hierarchy's matrix did not have.
+pub const NOT_CARRIED: u32 = u32::MAX;
+
 /// One level of the hierarchy above the finest: how to reach it from the level below.
+#[derive(Clone)]
 struct Level {
-    /// ω / aᵢᵢ of each row of the level below (its Jacobi smoother).
+    /// ω of the level below's Jacobi smoother, and ω / aᵢᵢ of each of its rows.
+    omega: f64,
     smoother_weight: Vec<f64>,
     /// P: level below × this level.
     prolongator: CsrMatrix,
@@ -64,8 +71,14 @@ struct Level {
 /// The hierarchy of one pressure matrix.
 pub struct Multigrid {
     levels: Vec<Level>,
+    /// The row balance S of the finest level (one per row of the matrix it was built on; empty with
+    /// no level above the finest).
+    fine_balance: Vec<f64>,
+    /// The points of the first coarse level's unknowns (the first aggregates' centroids) and the side
+    /// of the cells that aggregate them.
+    first_coarse: (Vec<Vector2<f64>>, f64),
     coarsest: DenseLu,
-    sweeps: usize,
+    settings: MultigridSettings,
 }
 
 /// Entries of a prolongator row below this fraction of its largest are dropped (the row rescaled to
@@ -145,52 +158,23 @@ impl Multigrid {
     pub fn build(a: &SparseMatrix, points: &[Vector2<f64>], settings: &MultigridSettings) -> Self {
         assert_eq!(points.len(), a.rows(), "one point per unknown");
         let mut levels: Vec<Level> = Vec::new();
-        let mut points = points.to_vec();
-        let mut cell = settings.first_cell;
-        loop {
-            let current = levels.last().map_or(a, |l| &l.matrix);
-            let n = current.rows();
-            if n <= settings.coarsest_size || levels.len() >= 16 {
-                break;
-            }
-            let aggregates = aggregate_by_cells(&points, cell);
-            cell *= settings.coarsening;
-            let coarse = aggregates.count();
-            if coarse as f64 > 0.8 * n as f64 {
-                // Too few unknowns per cell to coarsen here (a thin film): grow the cells and retry.
-                continue;
-            }
-            let (omega, smoother_weight) = jacobi_weights(current);
-            let prolongator = sparse_product::smoothed_prolongator(
-                current,
-                &aggregates.aggregate_of,
-                coarse,
-                omega,
-                PROLONGATOR_TRUNCATION,
-            );
-            // R = Pᵀ S: the Galerkin operator of S A, the rows balanced (see the module doc).
-            let mut restrictor = prolongator.transpose();
-            if levels.is_empty() {
-                let balance = row_balance(current);
-                for (v, &c) in restrictor.value.iter_mut().zip(&restrictor.column) {
-                    *v *= balance[c as usize];
-                }
-            }
-            let ap = sparse_product::multiply(CsrMatrix::of_square(current), prolongator.view());
-            let matrix = sparse_product::multiply(restrictor.view(), ap.view()).into_square();
-            levels.push(Level {
-                smoother_weight,
-                prolongator,
-                restrictor,
-                matrix,
-            });
-            points = aggregates.centroid;
-        }
+        let mut fine_balance = Vec::new();
+        let mut first_coarse = (Vec::new(), settings.first_cell);
+        let start = (points.to_vec(), settings.first_cell);
+        grow(
+            a,
+            &mut levels,
+            start,
+            settings,
+            (&mut fine_balance, &mut first_coarse),
+        );
         let coarsest = DenseLu::factor(levels.last().map_or(a, |l| &l.matrix));
         Self {
             levels,
+            fine_balance,
+            first_coarse,
             coarsest,
-            sweeps: settings.sweeps,
+            settings: *settings,
         }
     }
 
@@ -229,7 +213,7 @@ impl Multigrid {
         // (`SparseMatrix::jacobi_sweep`, `SparseMatrix::residual`): the bits of a product, a
         // subtraction and an update, in a third of the passes.
         let mut scratch = vec![0.0; n];
-        for _ in 1..self.sweeps {
+        for _ in 1..self.settings.sweeps {
             smooth(a, b, w, x, &mut scratch);
         }
         a.residual(b, x, &mut scratch);
@@ -238,8 +222,66 @@ impl Multigrid {
         let mut coarse_x = vec![0.0; next.matrix.rows()];
         self.cycle(level + 1, &next.matrix, &coarse_b, &mut coarse_x);
         next.prolongator.multiply_add(&coarse_x, x);
-        for _ in 0..self.sweeps {
+        for _ in 0..self.settings.sweeps {
             smooth(a, b, w, x, &mut scratch);
+        }
+    }
+}
+
+/// Coarsens from the last of `levels` (from `a` while there is none) until at most
+/// `settings.coarsest_size` unknowns remain, the unknowns of the level to coarsen at `points` and the
+/// aggregation cells of side `cell` there (×`settings.coarsening` per level). Coarsening from `a` itself,
+/// it records the finest level's row balance and the first coarse level's points and cell.
+fn grow(
+    a: &SparseMatrix,
+    levels: &mut Vec<Level>,
+    (mut points, mut cell): (Vec<Vector2<f64>>, f64),
+    settings: &MultigridSettings,
+    (fine_balance, first_coarse): (&mut Vec<f64>, &mut (Vec<Vector2<f64>>, f64)),
+) {
+    loop {
+        let current = levels.last().map_or(a, |l| &l.matrix);
+        let n = current.rows();
+        if n <= settings.coarsest_size || levels.len() >= 16 {
+            break;
+        }
+        let aggregates = aggregate_by_cells(&points, cell);
+        cell *= settings.coarsening;
+        let coarse = aggregates.count();
+        if coarse as f64 > 0.8 * n as f64 {
+            // Too few unknowns per cell to coarsen here (a thin film): grow the cells and retry.
+            continue;
+        }
+        let (omega, smoother_weight) = jacobi_weights(current);
+        let prolongator = sparse_product::smoothed_prolongator(
+            current,
+            &aggregates.aggregate_of,
+            coarse,
+            omega,
+            PROLONGATOR_TRUNCATION,
+        );
+        // R = Pᵀ S: the Galerkin operator of S A, the rows balanced (see the module doc).
+        let mut restrictor = prolongator.transpose();
+        let finest = levels.is_empty();
+        if finest {
+            let balance = row_balance(current);
+            for (v, &c) in restrictor.value.iter_mut().zip(&restrictor.column) {
+                *v *= balance[c as usize];
+            }
+            *fine_balance = balance;
+        }
+        let ap = sparse_product::multiply(CsrMatrix::of_square(current), prolongator.view());
+        let matrix = sparse_product::multiply(restrictor.view(), ap.view()).into_square();
+        levels.push(Level {
+            omega,
+            smoother_weight,
+            prolongator,
+            restrictor,
+            matrix,
+        });
+        points = aggregates.centroid;
+        if finest {
+            *first_coarse = (points.clone(), cell);
         }
     }
 }
