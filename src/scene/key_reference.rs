@@ -169,8 +169,9 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          tells which particles separate; tightened to `ppe_tolerance` with the same preconditioner when \
          none does)",
     ),
-    key("numerics.response_force_tolerance", "", "a free body's response solve also stops when an \
-         iteration moves its force on the body by at most this fraction of it (0: the residual alone)"),
+    key("numerics.response_force_tolerance", "", "a response solve (a free body's, or a prescribed \
+         body's added-mass estimate) also stops when an iteration moves its force on the body by at most \
+         this fraction of it (0: the residual alone)"),
     key(
         "numerics.artificial_viscosity",
         "",

@@ -211,13 +211,13 @@ pub struct Numerics {
     /// derivatives) is solved to the same tolerance: over the FMU's entry at 1 m/s (dx 10 mm, h = 1 ms)
     /// 1e-1 against 1e-5 moved it by at most 8e-6 of itself (median 1.6e-6), the force not at all.
     pub response_tolerance: f64,
-    /// A free body's response solve also stops when an iteration moves its force on the body by at
-    /// most this fraction of it (0: the residual alone; a prescribed body's estimate, an output, always
-    /// runs to `response_tolerance`). The force converges long before the residual, whose norm is the
-    /// fluid rows' (a log of G&L at dx 5 mm: 1 / 2 / 3 iterations from the warm start within 5e-3 /
-    /// 4e-4 / 3e-5 of the converged force, the residual still 10² / 10 / 1 ‖b‖). At 1e-3 the response
-    /// iterations per step fall from 8.7 to 5.3 there, the penetration moves by ≤ 6e-6 m and the wall
-    /// loads' 10 ms means by ≤ 0.12 % to 0.12 s (scripts/optimisation_log.md).
+    /// A response solve also stops when an iteration moves its force on the body by at most this
+    /// fraction of it (0: the residual alone). The force converges long before the residual, whose norm
+    /// is the fluid rows' (G&L at dx 5 mm: 1 / 2 / 3 iterations from the warm start within 5e-3 / 4e-4 /
+    /// 3e-5 of the converged force, the residual still 10² / 10 / 1 ‖b‖). At 1e-3 the response iterations
+    /// per step fall from 8.7 to 5.3 there, the penetration moves by ≤ 6e-6 m and the wall loads' 10 ms
+    /// means by ≤ 0.12 % to 0.12 s; a prescribed body's estimate (the FMU's entry at 1 m/s) by ≤ 1.5e-3
+    /// (median 2e-5), with 11 % fewer iterations in all (scripts/optimisation_log.md).
     pub response_force_tolerance: f64,
     /// Relative residual of a free body's solve that may be followed by another for separation: it
     /// decides only which particles separate, and is tightened to `ppe_tolerance` (with the same

@@ -260,13 +260,10 @@ impl<'a> BodyCoupling<'a> {
                     .system
                     .right_hand_side(nf, ctx.rest_density, false, gma);
                 // What a free body uses of a response is its force (the added mass) and the field
-                // times the change of acceleration within the step: stop once an iteration moves the
-                // force by less than `response_force_tolerance` of it. A prescribed body's estimate is
-                // an output (the FMU's `added_mass` and derivatives): the residual alone ends it.
-                let force_tolerance = match self.frame.body.motion {
-                    BodyMotion::Free => ctx.numerics.response_force_tolerance,
-                    _ => 0.0,
-                };
+                // times the change of acceleration within the step, what a prescribed body's estimate
+                // reports its force alone (the FMU's `added_mass` and directional derivatives): stop
+                // once an iteration moves the force by less than `response_force_tolerance` of it.
+                let force_tolerance = ctx.numerics.response_force_tolerance;
                 let mut last = self.force(&x, false, &gma);
                 let mut enough = |field: &[f64]| {
                     if force_tolerance <= 0.0 {
