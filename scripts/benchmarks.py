@@ -78,16 +78,46 @@ def run_one(plunge, digest, name, case, dx_mm, extra, threads, fresh):
         command += ["--set", s]
     folder.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
+    (folder / "summary.json").unlink(missing_ok=True)
     with open(folder / "log.txt", "w") as log:
         proc = subprocess.Popen(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
-        _, status, usage = os.wait4(proc.pid, 0)
+        # A run whose steps collapse (a particle thrown: Δt falls by decades) would hold the study for
+        # hours: it is stopped at RUN_TIME_LIMIT and reported as stopped, with the time it reached.
+        while True:
+            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            if pid != 0:
+                break
+            if time.perf_counter() - started > RUN_TIME_LIMIT:
+                proc.kill()
+                _, status, usage = os.wait4(proc.pid, 0)
+                break
+            time.sleep(0.2)
     wall = time.perf_counter() - started
-    proc.returncode = os.waitstatus_to_exitcode(status)
+    exit_code = os.waitstatus_to_exitcode(status)
+    if wall > RUN_TIME_LIMIT:
+        exit_code = f"stopped after {RUN_TIME_LIMIT:.0f} s, {last_progress(folder / 'log.txt')}"
     summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").is_file() else {}
     record = {"name": name, "case": case, "dx_mm": dx_mm, "extra": extra, "binary": digest,
-              "exit": proc.returncode, "wall_s": wall, "peak_mb": usage.ru_maxrss / 1024.0, "summary": summary}
+              "exit": exit_code, "wall_s": wall, "peak_mb": usage.ru_maxrss / 1024.0, "summary": summary}
     record_path.write_text(json.dumps(record, indent=1) + "\n")
     return record
+
+
+RUN_TIME_LIMIT = 300.0
+
+
+def exit_note(code):
+    """Nothing for a run that ended well; its exit code, or why it was stopped."""
+    if code == 0:
+        return ""
+    return f" ({code})" if isinstance(code, str) else f" (exit {code})"
+
+
+def last_progress(log):
+    """The last progress line of a run's log ("t = …/… s, N steps, Δt = …"), without what follows the Δt."""
+    text = log.read_text(errors="replace").replace("\r", "\n") if log.is_file() else ""
+    lines = [line.strip() for line in text.split("\n") if line.strip().startswith("t = ")]
+    return lines[-1].split(", next step")[0] if lines else "no progress line"
 
 
 def error_of(record):
@@ -207,7 +237,7 @@ def write_report(args, records, digest):
             error = rec["error"] * 1e3 if math.isfinite(rec["error"]) else math.nan
             option_rows.append(f"{label} | {s.get('steps', '–')} | {fmt(s.get('ppe_iterations_mean'), '.1f')} | "
                                f"{rec['wall_s']:.1f} | {fmt(error, '.2f')}"
-                               + ("" if rec["exit"] == 0 else f" (exit {rec['exit']})") + made_by(rec, digest))
+                               + exit_note(rec["exit"]) + made_by(rec, digest))
     if option_rows:
         lines += [f"## The solver's options on the Greenhow & Lin entry, dx = {OPTION_DX_MM:g} mm", "",
                   "Each option against the default (first row): penetration RMS from the boundary-element curve up "
