@@ -80,10 +80,8 @@ impl Multigrid {
         }];
         // The levels above are built afresh on the updated operator (from the same points and
         // cells): a few hundred unknowns, against the ~14 000 of the finest.
-        let start = self.first_coarse.clone();
-        let mut unused = (Vec::new(), (Vec::new(), 0.0));
-        let unused = (&mut unused.0, &mut unused.1);
-        grow(fine, &mut levels, start, &self.settings, unused);
+        // Coarsening from the first coarse level, not from `fine`: nothing of the finest is recorded.
+        let _ = grow(fine, &mut levels, self.first_coarse.clone(), &self.settings);
         let coarsest = DenseLu::factor(&levels.last().expect("the first level").matrix);
         Self {
             levels,

@@ -158,16 +158,9 @@ impl Multigrid {
     pub fn build(a: &SparseMatrix, points: &[Vector2<f64>], settings: &MultigridSettings) -> Self {
         assert_eq!(points.len(), a.rows(), "one point per unknown");
         let mut levels: Vec<Level> = Vec::new();
-        let mut fine_balance = Vec::new();
-        let mut first_coarse = (Vec::new(), settings.first_cell);
         let start = (points.to_vec(), settings.first_cell);
-        grow(
-            a,
-            &mut levels,
-            start,
-            settings,
-            (&mut fine_balance, &mut first_coarse),
-        );
+        let (fine_balance, first_coarse) = grow(a, &mut levels, start, settings)
+            .unwrap_or((Vec::new(), (Vec::new(), settings.first_cell)));
         let coarsest = DenseLu::factor(levels.last().map_or(a, |l| &l.matrix));
         Self {
             levels,
@@ -230,15 +223,15 @@ impl Multigrid {
 
 /// Coarsens from the last of `levels` (from `a` while there is none) until at most
 /// `settings.coarsest_size` unknowns remain, the unknowns of the level to coarsen at `points` and the
-/// aggregation cells of side `cell` there (×`settings.coarsening` per level). Coarsening from `a` itself,
-/// it records the finest level's row balance and the first coarse level's points and cell.
+/// aggregation cells of side `cell` there (×`settings.coarsening` per level). When it coarsens `a`
+/// itself, it returns the finest level's row balance and the first coarse level's points and cell.
 fn grow(
     a: &SparseMatrix,
     levels: &mut Vec<Level>,
     (mut points, mut cell): (Vec<Vector2<f64>>, f64),
     settings: &MultigridSettings,
-    (fine_balance, first_coarse): (&mut Vec<f64>, &mut (Vec<Vector2<f64>>, f64)),
-) {
+) -> Option<FinestLevel> {
+    let mut finest_level = None;
     loop {
         let current = levels.last().map_or(a, |l| &l.matrix);
         let n = current.rows();
@@ -263,12 +256,12 @@ fn grow(
         // R = Pᵀ S: the Galerkin operator of S A, the rows balanced (see the module doc).
         let mut restrictor = prolongator.transpose();
         let finest = levels.is_empty();
+        let mut balance = Vec::new();
         if finest {
-            let balance = row_balance(current);
+            balance = row_balance(current);
             for (v, &c) in restrictor.value.iter_mut().zip(&restrictor.column) {
                 *v *= balance[c as usize];
             }
-            *fine_balance = balance;
         }
         let ap = sparse_product::multiply(CsrMatrix::of_square(current), prolongator.view());
         let matrix = sparse_product::multiply(restrictor.view(), ap.view()).into_square();
@@ -281,10 +274,15 @@ fn grow(
         });
         points = aggregates.centroid;
         if finest {
-            *first_coarse = (points.clone(), cell);
+            finest_level = Some((balance, (points.clone(), cell)));
         }
     }
+    finest_level
 }
+
+/// What [`grow`] records of the finest level: its row balance S, and the points and cell side of the
+/// first coarse level's unknowns.
+type FinestLevel = (Vec<f64>, (Vec<Vector2<f64>>, f64));
 
 /// One damped-Jacobi sweep of `x` in place, through `scratch` (Jacobi reads the old x in every row).
 fn smooth(a: &SparseMatrix, b: &[f64], w: &[f64], x: &mut [f64], scratch: &mut [f64]) {

@@ -311,7 +311,7 @@ fn with_carried(
         .map(|preconditioner| CarriedPreconditioner {
             preconditioner,
             matrix: system.matrix,
-            particle_of: system.particle_of,
+            unknown_of: system.unknown_of,
         });
     (outcome, separating, carried)
 }

@@ -1,6 +1,6 @@
 //! The linear solve of the pressure pass: BiCGSTAB with a multigrid, ILU(0) or Jacobi preconditioner.
 
-use super::assembly::PressureSystem;
+use super::assembly::{PressureSystem, NOT_AN_UNKNOWN};
 use crate::error::SimulationError;
 use crate::scene::Numerics;
 use crate::solver::bicgstab;
@@ -30,9 +30,9 @@ pub fn multigrid_settings(numerics: &Numerics) -> MultigridSettings {
 /// A preconditioner built for one system of a step, kept for the next system of the same step.
 pub struct CarriedPreconditioner {
     pub preconditioner: Preconditioner,
-    /// The matrix of the system it was built for, and the particle of each of its unknowns.
+    /// The matrix of the system it was built for, and the unknown of each particle in it.
     pub matrix: SparseMatrix,
-    pub particle_of: Vec<u32>,
+    pub unknown_of: Vec<u32>,
 }
 
 /// The system's matrix with its preconditioner, built at most once a step and used for every
@@ -125,27 +125,16 @@ impl<'a> PressureSolver<'a> {
         }
     }
 
-    /// The preconditioner of the scene's choice, built on first use. Two solves may need it at once
-    /// (the body's two responses run side by side): each builds it if it is not there yet and the
-    /// first stored is kept. Both builds are the same bits, and neither waits on the other, so a
-    /// thread of the pool that runs the other solve while it builds (rayon lets a waiting thread take
-    /// queued work) cannot re-enter a build in progress.
     /// Takes `carried`, the preconditioner of an earlier system of this step (the solve before a
     /// separation re-solve), carried over to this system where it can be
     /// ([`Preconditioner::carried_over`]) instead of a set-up afresh. A deterministic function of the
     /// step's inputs, as the set-up is.
     pub fn adopt(&mut self, carried: &CarriedPreconditioner) {
-        let bound = carried.particle_of.iter().map(|&p| p as usize + 1).max();
-        let mut old_unknown_of = vec![NOT_CARRIED; bound.unwrap_or(0)];
-        for (u, &p) in carried.particle_of.iter().enumerate() {
-            old_unknown_of[p as usize] = u as u32;
-        }
+        // Both systems number the same particles.
         let old_of_new: Vec<u32> = (self.system.particle_of.iter())
-            .map(|&p| {
-                old_unknown_of
-                    .get(p as usize)
-                    .copied()
-                    .unwrap_or(NOT_CARRIED)
+            .map(|&p| match carried.unknown_of[p as usize] {
+                NOT_AN_UNKNOWN => NOT_CARRIED,
+                old => old,
             })
             .collect();
         let (built_on, fine) = (&carried.matrix, &self.system.matrix);
@@ -169,7 +158,11 @@ impl<'a> PressureSolver<'a> {
         self.max_iterations
     }
 
-    /// The preconditioner (the multigrid by default), built on first use.
+    /// The preconditioner of the scene's choice (the multigrid by default), built on first use. Two
+    /// solves may need it at once (the body's two responses run side by side): each builds it if it is
+    /// not there yet and the first stored is kept. Both builds are the same bits, and neither waits on the other, so a
+    /// thread of the pool that runs the other solve while it builds (rayon lets a waiting thread take
+    /// queued work) cannot re-enter a build in progress.
     pub fn preconditioner(&self) -> &Preconditioner {
         if let Some(built) = self.preconditioner.get() {
             return built;
