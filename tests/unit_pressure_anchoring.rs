@@ -87,3 +87,86 @@ fn a_long_chain_from_one_known_pressure_is_reached_to_its_end() {
         "the cluster cut off at the end of the chain"
     );
 }
+
+/// The closure of the seeds by the plainest rule, to check the search against: repeat "a row is
+/// anchored if it is a seed or one of its columns is" over every row until nothing changes.
+fn closure_by_fixpoint(s: &PressureSystem) -> Vec<usize> {
+    let m = &s.matrix;
+    let n = m.rows();
+    let mut anchored = vec![false; n];
+    loop {
+        let mut changed = false;
+        for u in 0..n {
+            let row = m.row_start[u]..m.row_start[u + 1];
+            let (mut diagonal, mut off, mut linked) = (0.0, 0.0, false);
+            for k in row {
+                let v = m.column[k] as usize;
+                if v == u {
+                    diagonal = m.value[k];
+                } else {
+                    off += f64::abs(m.value[k]);
+                    linked |= anchored[v];
+                }
+            }
+            let now = diagonal - off > 1e-9 * f64::abs(diagonal) || linked;
+            if now && !anchored[u] {
+                anchored[u] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    (0..n)
+        .filter(|&u| !anchored[u])
+        .map(|u| s.particle_of[u] as usize)
+        .collect()
+}
+
+#[test]
+fn a_chain_numbered_against_every_sweep_is_followed_to_its_end() {
+    // A path whose rows are numbered in a scrambled order (a multiplicative permutation), so that
+    // neither a sweep from the first row nor one from the last follows it far: the search needs many
+    // sweeps, and must still find the whole path anchored from its one seed, and a cut-off pair at its
+    // end, exactly as the plain fixpoint does.
+    let n = 97usize;
+    let label = |k: usize| (k * 37) % n; // row of the path's k-th node
+    let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+    for k in 0..n {
+        let u = label(k) as u32;
+        let mut row = vec![(u, 1.0)];
+        if k > 0 {
+            row.push((label(k - 1) as u32, -0.5));
+        }
+        if k + 1 < n {
+            row.push((label(k + 1) as u32, -0.5));
+        }
+        if k == 0 {
+            // The seed: a known pressure beside it makes its row strictly dominant.
+            row[0].1 = 2.0;
+        }
+        if k == n - 1 {
+            row[1].1 = -1.0;
+        }
+        rows[u as usize] = row;
+    }
+    let s = system(&rows);
+    assert!(s.unanchored_particles().is_empty());
+    assert_eq!(s.unanchored_particles(), closure_by_fixpoint(&s));
+    // Cut the path between its nodes n − 3 and n − 2: the last two form a Neumann-only cluster.
+    let (a, b) = (label(n - 3), label(n - 2));
+    rows[a].retain(|&(c, _)| c as usize != b);
+    rows[a]
+        .iter_mut()
+        .for_each(|e| e.1 = if e.0 as usize == a { 1.0 } else { -1.0 });
+    rows[b].retain(|&(c, _)| c as usize != a);
+    rows[b]
+        .iter_mut()
+        .for_each(|e| e.1 = if e.0 as usize == b { 1.0 } else { -1.0 });
+    let s = system(&rows);
+    let mut expected = vec![10 + label(n - 2), 10 + label(n - 1)];
+    expected.sort();
+    assert_eq!(s.unanchored_particles(), expected);
+    assert_eq!(s.unanchored_particles(), closure_by_fixpoint(&s));
+}

@@ -1,6 +1,7 @@
 //! Pass 5: the pressure. The Poisson system (assembly), the body's acceleration in its boundary rows,
 //! the solve, and the load on the body, for a free body closed with Newton's law through the added mass.
 
+pub mod anchoring;
 pub mod assembly;
 pub mod body_coupling;
 pub mod body_load;
@@ -16,7 +17,8 @@ use super::{Pass, PassTimings, StepContext};
 use crate::error::SimulationError;
 use crate::scene::{BodyCoupling as BodyCouplingChoice, BodyMotion};
 use crate::solver::preconditioner::Preconditioner;
-use assembly::{assemble_anchored, PoissonInputs, PressureSystem};
+use anchoring::assemble_anchored;
+use assembly::{PoissonInputs, PressureSystem};
 use body_coupling::{body_outcome, responses_due, BodyCoupling};
 use boundary_rows::BodyFrame;
 use nalgebra::Vector2;
