@@ -150,6 +150,45 @@ fn aggregation_groups_the_points_of_each_cell() {
     }
 }
 
+/// Aggregates are numbered in the order of their cells, row by row from the bottom, whether the grid
+/// is compact (numbered through a table over its cells) or stretched by one far point (numbered by a
+/// sort of the occupied cells): the same points give the same numbering either way.
+#[test]
+fn aggregates_are_numbered_by_cell_row_by_row_on_a_compact_and_a_stretched_grid() {
+    let lattice: Vec<Vector2<f64>> = (0..60)
+        .map(|k| Vector2::new(0.05 * ((k * 7) % 12) as f64, 0.05 * (k / 12) as f64))
+        .collect();
+    let order_of = |points: &[Vector2<f64>], a: &[u32]| {
+        // Cell (column, row) of each point as the aggregation lays them out, then the rank of each
+        // occupied cell in (row, column) order.
+        let (lo, hi) = points
+            .iter()
+            .fold((points[0], points[0]), |(l, h), p| (l.inf(p), h.sup(p)));
+        let middle = 0.5 * (lo.x + hi.x);
+        let cell = |p: &Vector2<f64>| {
+            let column = ((p.x - middle) / 0.1).floor() - ((lo.x - middle) / 0.1).floor();
+            (((p.y - lo.y) / 0.1).floor() as i64, column as i64)
+        };
+        let mut occupied: Vec<(i64, i64)> = points.iter().map(cell).collect();
+        occupied.sort();
+        occupied.dedup();
+        for (p, &agg) in points.iter().zip(a) {
+            let rank = occupied.binary_search(&cell(p)).expect("occupied");
+            assert_eq!(agg as usize, rank, "point {p:?}");
+        }
+        occupied.len()
+    };
+    let compact = aggregate_by_cells(&lattice, 0.1);
+    assert_eq!(compact.count(), order_of(&lattice, &compact.aggregate_of));
+    // One point 50 m above the lattice: 500 rows of cells for 61 points, past the table's bound.
+    let mut stretched = lattice.clone();
+    stretched.push(Vector2::new(0.3, 50.0));
+    let far = aggregate_by_cells(&stretched, 0.1);
+    assert_eq!(far.count(), order_of(&stretched, &far.aggregate_of));
+    assert_eq!(far.count(), compact.count() + 1);
+    assert_eq!(&far.aggregate_of[..60], &compact.aggregate_of[..]);
+}
+
 /// The pressure matrix's kind on an n × n lattice of spacing 1/n: row i couples to every point within
 /// three spacings with the weight (1 − r/R)², R = 3.2 spacings, Σⱼ aᵢⱼ (pᵢ − pⱼ) = bᵢ with p = 0 outside
 /// the square on its top side (the free surface: those neighbours only add to the diagonal) and mirrored

@@ -54,15 +54,10 @@ pub fn aggregate_by_cells(points: &[Vector2<f64>], cell: f64) -> Aggregates {
         j * columns + i.min(columns - 1)
     };
     let keys: Vec<u64> = points.iter().map(key_of).collect();
-    let mut cells = keys.clone();
-    cells.sort_unstable();
-    cells.dedup();
-    let aggregate_of: Vec<u32> = keys
-        .iter()
-        .map(|k| cells.binary_search(k).expect("every key is a cell") as u32)
-        .collect();
-    let mut sum = vec![Vector2::zeros(); cells.len()];
-    let mut count = vec![0usize; cells.len()];
+    let rows = ((hi.y - lo.y) / cell).floor() as u64 + 1;
+    let (aggregate_of, aggregates) = number_occupied_cells(&keys, columns.saturating_mul(rows));
+    let mut sum = vec![Vector2::zeros(); aggregates];
+    let mut count = vec![0usize; aggregates];
     for (p, &a) in points.iter().zip(&aggregate_of) {
         sum[a as usize] += p;
         count[a as usize] += 1;
@@ -73,3 +68,40 @@ pub fn aggregate_by_cells(points: &[Vector2<f64>], cell: f64) -> Aggregates {
         centroid,
     }
 }
+
+/// The aggregate of each point from its cell's key: the occupied cells numbered in increasing key order
+/// (row by row from the bottom), and their count. Where the grid has at most `DENSE_CELLS_PER_POINT`
+/// cells per point (`cells` of them), a table over the whole grid marks and numbers the occupied ones in
+/// one pass each; a sort of the keys and a binary search for each point (the same numbering) cost 0.6 ms
+/// of a 7 ms set-up at dx = 5 mm, all of it sequential. A grid stretched by a thrown particle falls back
+/// to the sort.
+fn number_occupied_cells(keys: &[u64], cells: u64) -> (Vec<u32>, usize) {
+    if cells <= DENSE_CELLS_PER_POINT * keys.len() as u64 {
+        let mut aggregate_of_cell = vec![u32::MAX; cells as usize];
+        for &k in keys {
+            aggregate_of_cell[k as usize] = 0;
+        }
+        let mut next = 0u32;
+        for a in aggregate_of_cell.iter_mut().filter(|a| **a == 0) {
+            *a = next;
+            next += 1;
+        }
+        let aggregate_of = keys
+            .iter()
+            .map(|&k| aggregate_of_cell[k as usize])
+            .collect();
+        (aggregate_of, next as usize)
+    } else {
+        let mut occupied = keys.to_vec();
+        occupied.sort_unstable();
+        occupied.dedup();
+        let aggregate_of = keys
+            .iter()
+            .map(|k| occupied.binary_search(k).expect("every key is a cell") as u32)
+            .collect();
+        (aggregate_of, occupied.len())
+    }
+}
+
+/// See [`number_occupied_cells`].
+const DENSE_CELLS_PER_POINT: u64 = 4;

@@ -74,6 +74,10 @@ struct NeighbourBlock {
     entries: Vec<Neighbour>,
 }
 
+/// Cells across the search radius: a particle within the radius of a query lies at most this many
+/// cells away in x and in y.
+const CELLS_PER_RADIUS: usize = 2;
+
 /// Queries per block (and per task of the build).
 const QUERY_BLOCK: usize = 256;
 
@@ -96,7 +100,11 @@ impl NeighbourLists {
     }
 }
 
-/// A uniform grid of square cells of the search radius, with particle indices sorted by cell.
+/// A uniform grid of square cells of half the search radius, with particle indices sorted by cell.
+///
+/// Half-radius cells: a query's candidates are the 5 × 5 cells around its own, an area of (2.5 r)²
+/// against (3 r)² for cells of the radius, so 31 % fewer candidates to test for the ~π r² that
+/// are in reach.
 #[derive(Clone, Debug, Default)]
 pub struct CellGrid {
     origin: Vector2<f64>,
@@ -113,8 +121,10 @@ pub struct CellGrid {
 }
 
 impl CellGrid {
-    /// Bins `positions` into cells of `cell_size` (counting sort; stable, so deterministic).
-    pub fn build(positions: &[Vector2<f64>], cell_size: f64) -> Self {
+    /// Bins `positions` into cells of half the search radius `radius` (counting sort; stable, so
+    /// deterministic).
+    pub fn build(positions: &[Vector2<f64>], radius: f64) -> Self {
+        let cell_size = radius / CELLS_PER_RADIUS as f64;
         let mut lo = Vector2::new(f64::INFINITY, f64::INFINITY);
         let mut hi = Vector2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
         for p in positions {
@@ -193,7 +203,7 @@ impl CellGrid {
         cy * self.columns + cx
     }
 
-    /// Calls `visit(j, xⱼ)` for every particle j in the 3 × 3 cells around `p`, in a fixed order (by
+    /// Calls `visit(j, xⱼ)` for every particle j in the 5 × 5 cells around `p`, in a fixed order (by
     /// cell row, then cell, then index).
     #[inline]
     pub fn for_each_candidate(
@@ -202,10 +212,11 @@ impl CellGrid {
         mut visit: impl FnMut(usize, &Vector2<f64>),
     ) {
         let (cx, cy) = self.cell_coords(p);
-        let y0 = cy.saturating_sub(1);
-        let y1 = (cy + 1).min(self.rows - 1);
-        let x0 = cx.saturating_sub(1);
-        let x1 = (cx + 1).min(self.columns - 1);
+        let reach = CELLS_PER_RADIUS;
+        let y0 = cy.saturating_sub(reach);
+        let y1 = (cy + reach).min(self.rows - 1);
+        let x0 = cx.saturating_sub(reach);
+        let x1 = (cx + reach).min(self.columns - 1);
         for y in y0..=y1 {
             let row = y * self.columns;
             let start = self.cell_start[row + x0];
