@@ -38,6 +38,22 @@ impl SparseMatrix {
         self.rows_into(x, out, |row, ax| x[row] + w[row] * (b[row] - ax));
     }
 
+    /// yᵢ = sᵢ (A x)ᵢ and Σᵢ yᵢ² in one pass (the sum with the bits of [`super::parallel::dot`]): a
+    /// power iteration's step with D⁻¹A, `s` holding 1/aᵢᵢ.
+    pub fn scaled_multiply_with_norm(&self, x: &[f64], s: &[f64], y: &mut [f64]) -> f64 {
+        let partial: Vec<[f64; 1]> = y
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(c, out)| {
+                chunk_sums(c * CHUNK, out, |row, y_row| {
+                    *y_row = s[row] * self.row_times(row, x);
+                    [*y_row * *y_row]
+                })
+            })
+            .collect();
+        ordered_total(&partial)[0]
+    }
+
     /// y = A x and [Σᵢ yᵢ uᵢ, Σᵢ yᵢ²] in one pass, each sum with the bits of
     /// [`super::parallel::dot`]: BiCGSTAB needs the product's dot products right after it.
     pub fn multiply_with_dots(&self, x: &[f64], y: &mut [f64], u: &[f64]) -> [f64; 2] {

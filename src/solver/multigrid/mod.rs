@@ -109,8 +109,9 @@ fn row_balance(a: &SparseMatrix) -> Vec<f64> {
 /// raised to the mean itself; the step at t = 7.8 ms that diverged unscaled at dx = 2.5 mm took 7.6.
 const BALANCE_THRESHOLD: f64 = 0.1;
 
-/// Power iterations for the spectral radius of D⁻¹A.
-const POWER_ITERATIONS: usize = 8;
+/// Power iterations for the spectral radius of D⁻¹A: Greenhow & Lin at dx = 5 mm takes 12.00 / 11.94 /
+/// 12.15 PPE iterations per step with 8 / 4 / 2 of them (dx 10 mm: 12.02 / 11.85 with 8 / 4).
+const POWER_ITERATIONS: usize = 4;
 
 /// The Jacobi weights ω / aᵢᵢ with ω = 4 / (3 λ), λ the spectral radius of D⁻¹A estimated by
 /// `POWER_ITERATIONS` power iterations from a fixed start (so the same bits on every run), and 1.1×
@@ -128,20 +129,19 @@ fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
     let mut v: Vec<f64> = (0..n)
         .map(|i| 1.0 + 0.5 * ((i as f64) * 0.618_033_988_75).fract())
         .collect();
+    let mut v_norm_squared = dot(&v, &v);
     let mut av = vec![0.0; n];
     let mut lambda = 0.0;
+    // v is not normalised between iterations (it grows as λᵏ, at most 2⁸ here): each iteration is
+    // then one pass over the rows, the product, its scaling and its norm together.
     for _ in 0..POWER_ITERATIONS {
-        a.multiply(&v, &mut av);
-        tasks(&mut av)
-            .zip(&inverse_diagonal)
-            .for_each(|(x, d)| *x *= d);
-        let norm = dot(&av, &av).sqrt();
-        let v_norm = dot(&v, &v).sqrt();
-        if norm == 0.0 || v_norm == 0.0 {
+        let norm_squared = a.scaled_multiply_with_norm(&v, &inverse_diagonal, &mut av);
+        if norm_squared == 0.0 || v_norm_squared == 0.0 {
             break;
         }
-        lambda = norm / v_norm;
-        tasks(&mut v).zip(&av).for_each(|(x, y)| *x = y / norm);
+        lambda = (norm_squared / v_norm_squared).sqrt();
+        std::mem::swap(&mut v, &mut av);
+        v_norm_squared = norm_squared;
     }
     let lambda = 1.1 * lambda;
     let omega = if lambda > 0.0 {
