@@ -96,7 +96,7 @@ impl SparseMatrix {
 /// Σₖ vₖ x[cₖ] of one row, in four interleaved partial sums ((s₀ + s₁) + (s₂ + s₃)) + the tail: one
 /// running sum is a chain of dependent additions (~35 per row, each waiting for the last), four let the
 /// core overlap them. The order is fixed by the row alone, so the bits do not depend on threads.
-#[inline]
+#[inline(always)]
 pub fn row_dot(columns: &[u32], values: &[f64], x: &[f64]) -> f64 {
     let mut partial = [0.0; 4];
     let mut column_quads = columns.chunks_exact(4);
