@@ -109,17 +109,22 @@ fn row_balance(a: &SparseMatrix) -> Vec<f64> {
 /// raised to the mean itself; the step at t = 7.8 ms that diverged unscaled at dx = 2.5 mm took 7.6.
 const BALANCE_THRESHOLD: f64 = 0.1;
 
-/// Power iterations for the spectral radius of D⁻¹A: Greenhow & Lin at dx = 5 mm takes 12.00 / 11.94 /
-/// 12.15 PPE iterations per step with 8 / 4 / 2 of them (dx 10 mm: 12.02 / 11.85 with 8 / 4).
-const POWER_ITERATIONS: usize = 4;
+/// Power iterations for the spectral radius of D⁻¹A on the finest level, and on each level above it.
+/// Four on the finest level under-estimated λ by a median 28 % against 32 iterations (the reference
+/// drop to 1.45 s), eight on the coarse levels by up to ×3 where a splash or a drop on the body gives a
+/// coarse row that dominates the spectrum: an ω too large for that mode, a V-cycle that amplifies it,
+/// and solves of 1 400 BiCGSTAB iterations at t = 1.44 s. The coarse levels (~1/16 of the unknowns and
+/// fewer) cost little more with 24.
+const POWER_ITERATIONS: usize = 8;
+const COARSE_POWER_ITERATIONS: usize = 24;
 
 /// The Jacobi weights ω / aᵢᵢ with ω = 4 / (3 λ), λ the spectral radius of D⁻¹A estimated by
-/// `POWER_ITERATIONS` power iterations from a fixed start (so the same bits on every run), and 1.1×
+/// `iterations` power iterations ([`POWER_ITERATIONS`], [`COARSE_POWER_ITERATIONS`]) from a fixed start (so the same bits on every run), and 1.1×
 /// that, the estimate coming from below. Gershgorin's bound maxᵢ Σⱼ |aᵢⱼ| / |aᵢᵢ| is 2 on the finest level
 /// against λ ≈ 1.3 there (G&L at dx 5 mm), and on the Galerkin operators above, whose off-diagonals are
 /// not all negative, several times λ (17 against 1.8): too small an ω, and coarse levels that hardly
 /// smooth (18 BiCGSTAB iterations at dx 5 mm with Gershgorin's bound, 7 with this estimate).
-fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
+fn jacobi_weights(a: &SparseMatrix, iterations: usize) -> (f64, Vec<f64>) {
     let n = a.rows();
     let inverse_diagonal: Vec<f64> = a
         .diagonal
@@ -132,9 +137,9 @@ fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
     let mut v_norm_squared = dot(&v, &v);
     let mut av = vec![0.0; n];
     let mut lambda = 0.0;
-    // v is not normalised between iterations (it grows as λᵏ, at most 2⁸ here): each iteration is
-    // then one pass over the rows, the product, its scaling and its norm together.
-    for _ in 0..POWER_ITERATIONS {
+    // v is normalised only when its norm strays far from 1 (it grows as λᵏ): an iteration is then
+    // one pass over the rows, the product, its scaling and its norm together.
+    for _ in 0..iterations {
         let norm_squared = a.scaled_multiply_with_norm(&v, &inverse_diagonal, &mut av);
         if norm_squared == 0.0 || v_norm_squared == 0.0 {
             break;
@@ -142,6 +147,11 @@ fn jacobi_weights(a: &SparseMatrix) -> (f64, Vec<f64>) {
         lambda = (norm_squared / v_norm_squared).sqrt();
         std::mem::swap(&mut v, &mut av);
         v_norm_squared = norm_squared;
+        if !(1e-100..=1e100).contains(&v_norm_squared) {
+            let norm = v_norm_squared.sqrt();
+            tasks(&mut v).for_each(|x| *x /= norm);
+            v_norm_squared = dot(&v, &v);
+        }
     }
     let lambda = 1.1 * lambda;
     let omega = if lambda > 0.0 {
@@ -245,7 +255,12 @@ fn grow(
             // Too few unknowns per cell to coarsen here (a thin film): grow the cells and retry.
             continue;
         }
-        let (omega, smoother_weight) = jacobi_weights(current);
+        let iterations = if levels.is_empty() {
+            POWER_ITERATIONS
+        } else {
+            COARSE_POWER_ITERATIONS
+        };
+        let (omega, smoother_weight) = jacobi_weights(current, iterations);
         let prolongator = sparse_product::smoothed_prolongator(
             current,
             &aggregates.aggregate_of,
