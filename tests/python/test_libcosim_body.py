@@ -54,24 +54,35 @@ def libcosim_trajectory(plunge_fmu, body_fmu):
     return heights
 
 
+def libcosim_time(step):
+    """libcosim's time of communication point `step` as a double: it counts integer nanoseconds and
+    converts with std::chrono (the count divided by 1e9), and hands each model the step size as the
+    difference of two such times (`cosim::to_double_duration`), which is not always 0.001 to the bit."""
+    return (step * round(H * 1e9)) / 1e9
+
+
 def fmpy_trajectory(plunge_fmu):
     """The same scheme with the fluid's inputs set in initialization mode: at each step both models step
-    with what the other gave at the last communication point (libcosim's fixed-step algorithm)."""
+    with what the other gave at the last communication point (libcosim's fixed-step algorithm), at
+    libcosim's communication points and step sizes (`libcosim_time`): with t += 0.001 and h = 0.001 the
+    fluid's force came one ulp apart at some steps, as any model's output does when h moves by one."""
     x, y, vx, vy, ax, ay = 0.5, Y0, 0.0, VY0, 0.0, -G
     force, added = (0.0, 0.0), 0.0
     heights = []
     with Fluid(plunge_fmu) as fluid:
         fluid.initialize({"numerics.dx": DX}, {"body.x": x, "body.y": y, "body.vx": vx, "body.vy": vy,
                                                "body.ax": ax, "body.ay": ay})
-        for _ in range(STEPS):
+        for k in range(STEPS):
             fluid.set_kinematics((x, y), (vx, vy), (ax, ay))
-            fluid.do_step(H)
+            fluid.t = libcosim_time(k)
+            h = libcosim_time(k + 1) - fluid.t
+            fluid.do_step(h)
             out = fluid.outputs()
             m_a = max(added, 0.0)
             ax = (force[0] + m_a * ax) / (MASS + m_a)
             ay = (force[1] + m_a * ay - MASS * G) / (MASS + m_a)
-            x, y = x + (vx * H + 0.5 * ax * H * H), y + (vy * H + 0.5 * ay * H * H)  # as the slave adds
-            vx, vy = vx + ax * H, vy + ay * H
+            x, y = x + (vx * h + 0.5 * ax * h * h), y + (vy * h + 0.5 * ay * h * h)  # as the slave adds
+            vx, vy = vx + ax * h, vy + ay * h
             force, added = (out["force_mean.x"], out["force_mean.y"]), out["added_mass"]
             heights.append(y)
     return heights
