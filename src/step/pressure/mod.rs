@@ -73,7 +73,6 @@ pub fn solve_pressure(
     let mut iterations = 0;
     let mut solve = 1;
     let mut carried = None;
-    let free_body = previous.body.is_some_and(|b| b.motion == BodyMotion::Free);
     loop {
         let changes = |pressure: &[f64]| {
             let body_start = previous.body_start;
@@ -102,11 +101,10 @@ pub fn solve_pressure(
         }
         given.apply(&flips, &inputs.surface.pressure, memory);
         warm = outcome.pressure;
-        // A free body's re-solve takes the hierarchy carried over (solver::multigrid::carry); a
-        // prescribed body's sets up afresh: with the carry, tests/python/test_libcosim_body.py's
-        // libcosim master drifted one ulp from its fmpy twin after 23 steps, a dependence on the
-        // calling master not yet explained (docs/notes/carried_multigrid.md).
-        carried = built.filter(|_| free_body);
+        // The re-solve takes the hierarchy carried over (solver::multigrid::carry), a free body's and a
+        // prescribed body's alike (the one-ulp drift of tests/python/test_libcosim_body.py that once
+        // held the latter back was the test's time arithmetic: docs/notes/carried_multigrid.md).
+        carried = built;
         solve += 1;
     }
 }
