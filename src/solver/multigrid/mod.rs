@@ -110,17 +110,17 @@ fn row_balance(a: &SparseMatrix) -> Vec<f64> {
 const BALANCE_THRESHOLD: f64 = 0.1;
 
 /// Power iterations for the spectral radius of D⁻¹A on the finest level, and on each level above it.
-/// Four on the finest level under-estimated λ by a median 28 % against 32 iterations (the reference
-/// drop to 1.45 s), eight on the coarse levels by up to ×3 where a splash or a drop on the body gives a
-/// coarse row that dominates the spectrum: an ω too large for that mode, a V-cycle that amplifies it,
-/// and solves of 1 400 BiCGSTAB iterations at t = 1.44 s. The coarse levels (~1/16 of the unknowns and
-/// fewer) cost little more with 24.
+/// With four everywhere (the reference drop to 1.45 s), 32 iterations found a λ a median 1.28 times
+/// (1.24–1.40) the four-iteration estimate on the finest level and up to 3.2 times on the coarse levels,
+/// where a splash or a drop on the body gives a coarse row that dominates the spectrum: an ω too large
+/// for that mode, a V-cycle that amplifies it, and solves of 1 400 BiCGSTAB iterations at t = 1.44 s.
+/// The coarse levels (~1/16 of the unknowns and fewer) cost little more with 24.
 const POWER_ITERATIONS: usize = 8;
 const COARSE_POWER_ITERATIONS: usize = 24;
 
 /// The Jacobi weights ω / aᵢᵢ with ω = 4 / (3 λ), λ the spectral radius of D⁻¹A estimated by
-/// `iterations` power iterations ([`POWER_ITERATIONS`], [`COARSE_POWER_ITERATIONS`]) from a fixed start (so the same bits on every run), and 1.1×
-/// that, the estimate coming from below. Gershgorin's bound maxᵢ Σⱼ |aᵢⱼ| / |aᵢᵢ| is 2 on the finest level
+/// `iterations` power iterations ([`POWER_ITERATIONS`], [`COARSE_POWER_ITERATIONS`]) from a fixed
+/// start (so the same bits on every run), and 1.1× that, the estimate coming from below. Gershgorin's bound maxᵢ Σⱼ |aᵢⱼ| / |aᵢᵢ| is 2 on the finest level
 /// against λ ≈ 1.3 there (G&L at dx 5 mm), and on the Galerkin operators above, whose off-diagonals are
 /// not all negative, several times λ (17 against 1.8): too small an ω, and coarse levels that hardly
 /// smooth (18 BiCGSTAB iterations at dx 5 mm with Gershgorin's bound, 7 with this estimate).
@@ -255,7 +255,8 @@ fn grow(
             // Too few unknowns per cell to coarsen here (a thin film): grow the cells and retry.
             continue;
         }
-        let iterations = if levels.is_empty() {
+        let finest = levels.is_empty();
+        let iterations = if finest {
             POWER_ITERATIONS
         } else {
             COARSE_POWER_ITERATIONS
@@ -270,7 +271,6 @@ fn grow(
         );
         // R = Pᵀ S: the Galerkin operator of S A, the rows balanced (see the module doc).
         let mut restrictor = prolongator.transpose();
-        let finest = levels.is_empty();
         let mut balance = Vec::new();
         if finest {
             balance = row_balance(current);

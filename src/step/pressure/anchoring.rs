@@ -47,9 +47,10 @@ impl PressureSystem {
     /// (a pass over the row's values) is made in the first sweep on the rows not already anchored by a
     /// column. The fluid particles are numbered from the bottom of the basin up and each row's entries
     /// by cell from the bottom, so a sweep from the last row, each row read from its end, meets the
-    /// surface's seeds first and anchors most rows at their first few entries: at dx = 5 mm in still water
-    /// two sweeps (the second for the wall rows, numbered after the fluid) cost 0.09 ms, where a depth-first search from the seeds read every
-    /// entry (1.1 ms, one thread, most of the assembly pass). Any order gives the same closure.
+    /// surface's seeds first and anchors most rows at their first few entries: at dx = 5 mm in still
+    /// water two sweeps (the second for the wall rows, numbered after the fluid), seed tests included,
+    /// cost 0.1 ms, where a depth-first search from the seeds read every entry (1.1 ms, sequential, and
+    /// 0.4 ms more for its parallel seed pass). Any order gives the same closure.
     pub fn unanchored_particles(&self) -> Vec<usize> {
         let m = &self.matrix;
         let n = m.rows();
