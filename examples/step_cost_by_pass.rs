@@ -1,10 +1,14 @@
 //! The cost of one step split by pass (src/step/), for the table in docs/benchmarks.md.
 //!
 //! `cargo run --release --example step_cost_by_pass -- [--dx 0.005] [--steps 40] [--threads 2]
-//! [--only TEXT] [--set KEY=VALUE ...]`
+//! [--only TEXT] [--start T] [--order cell|shuffled] [--set KEY=VALUE ...]`
 //!
 //! `--only` keeps the cases whose name contains TEXT; `--set` (repeatable) adds a scene setting to every
-//! case, to compare a default against its option.
+//! case, to compare a default against its option. `--start` replaces every case's start time.
+//! `--order` renumbers the fluid particles of the state at the start time (every per-particle field
+//! of the state permuted alike, so the same flow): `cell` in the order of cells of the search radius
+//! (row by row), `shuffled` at random (a fixed seed): how much the step's cost depends on the particles'
+//! order in memory.
 //!
 //! For each case: advance to its start time with the solver's own stable steps (not measured), clear
 //! the pass timings, take `--steps` more steps and print the mean wall time per step of every pass, "—"
@@ -13,7 +17,7 @@
 //! cylinder prescribed (held above still water), `advance_to` each millisecond, the added mass estimated
 //! at each communication step's end; its figures are per solver step.
 use plunge::step::Pass;
-use plunge::{Scene, Simulation};
+use plunge::{Scene, Simulation, SimulationState};
 use std::time::Instant;
 
 struct Case {
@@ -87,6 +91,11 @@ fn main() {
     let steps: usize = value("--steps", "40").parse().expect("--steps N");
     let threads = value("--threads", "2");
     let only = value("--only", "");
+    let start: Option<f64> = args
+        .iter()
+        .position(|a| a == "--start")
+        .map(|_| value("--start", "").parse().expect("--start T"));
+    let order = value("--order", "");
     let sets: Vec<String> = args
         .windows(2)
         .filter(|w| w[0] == "--set")
@@ -101,9 +110,15 @@ fn main() {
         overrides.extend(sets.iter().cloned());
         let scene = Scene::from_toml_with_overrides(&text, &overrides).expect("scene");
         let mut sim = Simulation::new(scene).expect("simulation");
-        while sim.time() < case.start {
-            let dt = sim.stable_dt().min(case.start - sim.time()).max(1e-9);
+        let case_start = start.unwrap_or(case.start);
+        while sim.time() < case_start {
+            let dt = sim.stable_dt().min(case_start - sim.time()).max(1e-9);
             sim.advance_by(dt).expect("step");
+        }
+        if !order.is_empty() {
+            let radius = 2.5 * sim.smoothing_length();
+            let state = renumbered(sim.state(), &order, radius);
+            sim.set_state(state).expect("same layout");
         }
         sim.clear_pass_timings();
         let wall = Instant::now();
@@ -113,7 +128,7 @@ fn main() {
             let mut k = 0;
             while sim.state().steps - first < steps as u64 {
                 k += 1;
-                sim.advance_to(case.start + k as f64 * h).expect("step");
+                sim.advance_to(case_start + k as f64 * h).expect("step");
             }
         } else {
             for _ in 0..steps {
@@ -158,4 +173,58 @@ fn main() {
         print!(" **{:.3}** |", total * 1e3);
     }
     println!();
+}
+
+/// The state with its fluid particles renumbered: `order[new] = old`.
+fn renumbered(state: &SimulationState, how: &str, radius: f64) -> SimulationState {
+    let nf = state.particles.fluid_count;
+    let x = &state.particles.position;
+    let mut order: Vec<usize> = (0..nf).collect();
+    match how {
+        "cell" => {
+            let key = |i: usize| {
+                let (cx, cy) = (
+                    (x[i].x / radius).floor() as i64,
+                    (x[i].y / radius).floor() as i64,
+                );
+                (cy, cx, i)
+            };
+            order.sort_by_key(|&i| key(i));
+        }
+        "shuffled" => {
+            // A fixed linear congruential sequence: the same shuffle every run.
+            let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+            for k in (1..nf).rev() {
+                seed = seed
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                order.swap(k, (seed >> 33) as usize % (k + 1));
+            }
+        }
+        other => panic!("--order cell|shuffled, got {other}"),
+    }
+    let mut out = state.clone();
+    fn permute<T: Copy>(order: &[usize], v: &mut [T], from: &[T]) {
+        for (new, &old) in order.iter().enumerate() {
+            v[new] = from[old];
+        }
+    }
+    let p = &state.particles;
+    permute(&order, &mut out.particles.position, &p.position);
+    permute(&order, &mut out.particles.velocity, &p.velocity);
+    permute(&order, &mut out.particles.pressure, &p.pressure);
+    permute(&order, &mut out.particles.kind, &p.kind);
+    permute(&order, &mut out.particles.layer, &p.layer);
+    permute(&order, &mut out.particles.normal, &p.normal);
+    permute(&order, &mut out.particles.wall_side, &p.wall_side);
+    permute(&order, &mut out.free_surface, &state.free_surface);
+    permute(&order, &mut out.pressure_gradient, &state.pressure_gradient);
+    if !state.response_x.is_empty() {
+        permute(&order, &mut out.response_x, &state.response_x);
+        permute(&order, &mut out.response_y, &state.response_y);
+    }
+    if !state.separated.is_empty() {
+        permute(&order, &mut out.separated, &state.separated);
+    }
+    out
 }
