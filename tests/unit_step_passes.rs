@@ -4,7 +4,7 @@
 use nalgebra::Vector2;
 use plunge::kernel::{KernelChoice, KernelPair};
 use plunge::rigid_body::RigidBody;
-use plunge::scene::{Body, BodyMotion, FreeSurface, Numerics, PressureGradient};
+use plunge::scene::{Body, BodyMotion, DensityBand, FreeSurface, Numerics, PressureGradient};
 use plunge::step::correction::correct_velocities;
 use plunge::step::free_surface::detect_free_surface;
 use plunge::step::neighbours::find_neighbours;
@@ -323,4 +323,54 @@ fn safety_net_mirrors_a_particle_that_crossed_a_wall_line() {
     let mut bad = vec![Vector2::new(f64::NAN, 0.0)];
     let mut bad_u = vec![Vector2::zeros()];
     assert!(reflect_at_walls(&mut bad, &mut bad_u, 1.0, 0.0).is_err());
+}
+
+/// The rows (from the top) of the basin's water whose every particle reads ρ₀ exactly: the density
+/// band of `band`, the water stretched by 3 % in height so that every row below the band reads less
+/// (its second row then lies near the surface: ∇·r 1.77 against the near-surface bound 1.8; 1.83
+/// unstretched, where the two bands are the same).
+fn rows_at_rest_density(band: DensityBand) -> (usize, Vec<f64>) {
+    let numerics = Numerics {
+        density_band: band,
+        ..numerics()
+    };
+    let kernels = kernels(&numerics);
+    let ctx = context(&kernels, &numerics, 9.81, 1e-6, 1e-3);
+    let (mut positions, nf, columns, rows) = basin_of_water();
+    for x in &mut positions[..nf] {
+        x.y *= 1.03;
+    }
+    let nl = find_neighbours(&kernels, &positions, nf);
+    let hydrostatic = vec![Vector2::new(0.0, -1000.0 * 9.81); nf];
+    let surface = detect_free_surface(&ctx, &nl.fluid, &hydrostatic, positions.len(), None);
+    let row_density = |r: usize| -> Vec<f64> {
+        (r * columns..(r + 1) * columns)
+            .map(|i| surface.density[i])
+            .collect()
+    };
+    let depth = (0..rows)
+        .rev()
+        .take_while(|&r| row_density(r).iter().all(|&rho| rho == 1000.0))
+        .count();
+    // A row below the band: every particle of it measures the expansion.
+    let below = row_density(rows - 1 - depth);
+    (depth, below)
+}
+
+#[test]
+fn the_near_surface_density_band_reaches_a_row_deeper_than_the_surface_band() {
+    let (surface_depth, below_surface) = rows_at_rest_density(DensityBand::Surface);
+    let (near_depth, below_near) = rows_at_rest_density(DensityBand::NearSurface);
+    assert!(
+        (1..6).contains(&surface_depth),
+        "band of the surface: {surface_depth} rows"
+    );
+    assert_eq!(
+        near_depth,
+        surface_depth + 1,
+        "band of the particles near the surface: {near_depth} rows against {surface_depth}"
+    );
+    for rho in below_surface.iter().chain(&below_near) {
+        assert!(*rho < 1000.0, "a row below the band reads {rho}");
+    }
 }

@@ -128,8 +128,8 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "numerics.density_invariance",
         "",
         "weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence \
-         source, applied where the kernel support is full of fluid and walls (∇·r ≥ free_surface_threshold \
-         + 0.3, no body particle in reach); it stops the particles' volume drift, which otherwise raises the \
+         source, left out next to the free surface where the support is cut (`numerics.density_band`) \
+         and measured next to the body as `numerics.density_near_body` says; it stops the particles' volume drift, which otherwise raises the \
          settled wall loads and feeds the water energy (docs/validation.md); 0 uses the divergence alone",
     ),
     key(
@@ -139,6 +139,15 @@ pub const SCENE_KEYS: &[SceneKey] = &[
          (the sum over fluid and walls, the body's share of the support the kernel's integral over its disc; \
          holds the water's volume next to a moving body) or `rest` (ρ₀, the source off there; the default \
          up to 2026-12-17)",
+    ),
+    key(
+        "numerics.density_band",
+        "",
+        "where next to the free surface the density-invariant source is left out (the support is cut \
+         there): `surface` (within a support of a free-surface particle) or `near_surface` (within a \
+         support of a particle with ∇·r below free_surface_threshold + 0.3: a row deeper, and the whole of \
+         a thin splash sheet; the Greenhow & Lin entry then runs through at dx 2.5 mm and Courant 0.1, where \
+         `surface` throws a particle from a sheet, at the cost of a slightly larger volume drift in the drops)",
     ),
     key(
         "numerics.added_mass_refresh",

@@ -1,5 +1,6 @@
 //! Scene files: what to simulate (fluid, basin, body, numerics, run), read from TOML and checked.
 
+mod density_source;
 mod key_markdown;
 mod key_reference;
 mod overrides;

@@ -1,4 +1,5 @@
 use crate::kernel::KernelChoice;
+pub use crate::scene::density_source::{DensityBand, DensityNearBody};
 pub use crate::solver::preconditioner::PreconditionerChoice;
 use serde::{Deserialize, Serialize};
 
@@ -99,22 +100,6 @@ pub enum BodyCoupling {
     Bordered,
 }
 
-/// What the density-invariant source takes as the density of a fluid particle with the body in reach.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum DensityNearBody {
-    /// ρ₀: the source is off there, since the body's rings do not complete the kernel sum as the walls'
-    /// layers do. The water next to a moving body is then free to spread (docs/validation.md, "The
-    /// volume next to a moving body"). The default up to 2026-12-17.
-    Rest,
-    /// ρ₀ Σⱼ Wᵢⱼ / ((Σ_lattice W − ∫_disc W / dx²) m(δ)) over the fluid and wall particles only: the
-    /// body's part of the support is the kernel's exact integral over its disc (the renormalisation of
-    /// semi-analytical walls, Ferrand et al. 2013, Int. J. Numer. Meth. Fluids 71:446), m(δ) the
-    /// one-sided lattice sums' quadrature factor at δ from the surface. The default.
-    #[default]
-    DiscIntegral,
-}
-
 /// How the pressure gradient in the velocity correction is discretised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -178,7 +163,7 @@ pub struct Numerics {
     /// Iteration cap of the pressure solve; reaching it is an error (default 2000).
     pub ppe_max_iterations: usize,
     /// Weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence
-    /// source, applied where the kernel support is full (∇·r ≥ free_surface_threshold + 0.3); 0 uses the
+    /// source, left out next to the free surface (`density_band`) where the support is cut; 0 uses the
     /// divergence alone (default 0.02). The divergence source alone lets the particles' volume drift: after
     /// the density-500 drop at dx 10 mm the water had expanded by 4 % in 3 s and the settled wall load was
     /// 8 % above hydrostatics, and the sloshing tank gained 4.2 J/m of potential energy in 3 s the same way
@@ -189,6 +174,8 @@ pub struct Numerics {
     /// The density the density-invariant source measures next to the body: `disc_integral` (the kernel
     /// sum completed by the integral over the body's disc; default) or `rest` (ρ₀, the source off there).
     pub density_near_body: DensityNearBody,
+    /// Where next to the free surface the density-invariant source is left out (default `surface`).
+    pub density_band: DensityBand,
     /// A free body solves the two pressure responses to its acceleration (its added mass) every this
     /// many steps and reuses them in between; 1 solves them every step (default 1: with 4, the default up
     /// to 2026-12-18, the Greenhow & Lin entry at dx = 5 mm moved +0.7 then +1.2 mm as the Courant
@@ -299,6 +286,7 @@ impl Default for Numerics {
             ppe_max_iterations: 2000,
             density_invariance: 0.02,
             density_near_body: DensityNearBody::DiscIntegral,
+            density_band: DensityBand::Surface,
             added_mass_refresh: 1,
             body_coupling: BodyCoupling::Responses,
             response_tolerance: 1e-1,

@@ -1,7 +1,7 @@
 //! Pass 2: the free surface, from the divergence of position, and what the surface particles carry.
 
 use super::StepContext;
-use crate::scene::DensityNearBody;
+use crate::scene::{DensityBand, DensityNearBody};
 use crate::solver::neighbour_search::NeighbourLists;
 use nalgebra::Vector2;
 use rayon::prelude::*;
@@ -52,12 +52,12 @@ impl BodyDisc<'_> {
 /// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
 /// exactly. The surface particles' pressure comes from `previous_gradient`, last step's ∇p.
 ///
-/// Within a kernel support of the free surface the density is taken as ρ₀ (see
+/// Within a kernel support of the free surface (`numerics.density_band`) the density is taken as ρ₀ (see
 /// [`surface_band_at_rest_density`]). Where the support holds a body particle (index ≥ `body_start`),
-/// with `numerics.density_near_body = "rest"` (the default) also: the body's rings are not on the
+/// with `numerics.density_near_body = "rest"` also: the body's rings are not on the
 /// fluid's lattice, so the plain sum there is biased (a fixed cylinder in still water with γ = 0.02 and
 /// the density measured up to the body: the water rose by 0.88 J/m of potential energy within 0.3 s, dx
-/// = 10 mm, while the still tank stayed within 0.04 J/m). With `"disc_integral"` the body particles are
+/// = 10 mm, while the still tank stayed within 0.04 J/m). With `"disc_integral"` (the default) the body particles are
 /// left out of the sum and their share replaced by the kernel's integral over the body's disc,
 /// ρᵢ = ρ₀ Σ_{fluid, walls} Wᵢⱼ / ((Σ_lattice W − ∫_disc W / dx²) m(δᵢ)), with m(δ) the quadrature factor
 /// of one-sided lattice sums at δ from the surface
@@ -118,8 +118,13 @@ pub fn detect_free_surface(
         })
         .unzip();
     let free_surface: Vec<bool> = divergence_r.iter().map(|&d| d < threshold).collect();
+    let near_surface: Vec<bool> = divergence_r.iter().map(|&d| d < near_threshold).collect();
     let density = if with_density {
-        surface_band_at_rest_density(neighbours, density, &free_surface, rest_density)
+        let band_of = match ctx.numerics.density_band {
+            DensityBand::Surface => &free_surface,
+            DensityBand::NearSurface => &near_surface,
+        };
+        surface_band_at_rest_density(neighbours, density, band_of, rest_density)
     } else {
         Vec::new()
     };
@@ -136,7 +141,7 @@ pub fn detect_free_surface(
         vec![0.0; fluid_count]
     };
     SurfaceDetection {
-        near_surface: divergence_r.iter().map(|&d| d < near_threshold).collect(),
+        near_surface,
         free_surface,
         density,
         divergence_r,
@@ -144,26 +149,27 @@ pub fn detect_free_surface(
     }
 }
 
-/// Sets ρ₀ as the density of every fluid particle with a free-surface particle (or itself one) in its
-/// support, and of those with no measured density (a body particle in reach). Everywhere there the kernel support
+/// Sets ρ₀ as the density of every fluid particle with a particle of `band_of` (the free-surface
+/// particles, or those near the surface: `numerics.density_band`) in its support or itself one, and of
+/// those with no measured density (a body particle in reach). Everywhere there the kernel support
 /// is cut or biased, and the density-invariant source would squeeze the particles together: at the top of
 /// the still tank the third row below the surface (∇·r ≈ 1.9, over the near-surface threshold) has a cut
 /// support, and measuring its density drove single particles to 0.25 m/s within 0.15 s (dx 10 mm).
 fn surface_band_at_rest_density(
     neighbours: &NeighbourLists,
     density: Vec<Option<f64>>,
-    free_surface: &[bool],
+    band_of: &[bool],
     rest_density: f64,
 ) -> Vec<f64> {
-    let nf = free_surface.len();
+    let nf = band_of.len();
     (0..nf)
         .into_par_iter()
         .map(|i| {
-            let in_band = free_surface[i]
+            let in_band = band_of[i]
                 || neighbours
                     .of(i)
                     .iter()
-                    .any(|nb| (nb.j as usize) < nf && free_surface[nb.j as usize]);
+                    .any(|nb| (nb.j as usize) < nf && band_of[nb.j as usize]);
             match density[i] {
                 Some(rho) if !in_band => rho,
                 _ => rest_density,
