@@ -29,8 +29,9 @@ pub enum DensityBand {
     #[default]
     Surface,
     /// Every particle with a particle near the surface (∇·r below `free_surface_threshold` + 0.3) in its
-    /// support, or itself one: a row deeper below a flat surface, and the whole of a splash sheet two or
-    /// three particles thick whose particles lie just over the surface threshold. With `surface` the
+    /// support, or itself one. Below a flat lattice surface the same band (its second row reads ∇·r 1.83);
+    /// a row deeper where the surface is ragged, and the whole of a splash sheet two or three particles
+    /// thick whose particles lie just over the surface threshold. With `surface` the
     /// source pulls such a sheet's particles together harder the smaller Δt, until one is thrown: the
     /// Greenhow & Lin entry at dx 2.5 mm and Courant 0.1, and at dx 5 mm and Courant 0.025, runs through
     /// with `near_surface` and collapses with `surface` (docs/notes/small_courant_numbers.md). It costs

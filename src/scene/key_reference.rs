@@ -129,8 +129,9 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "",
         "weight γ of the density-invariant source γ(ρ₀ − ρ)/Δt² (Shao & Lo 2003) beside the divergence \
          source, left out next to the free surface where the support is cut (`numerics.density_band`) \
-         and measured next to the body as `numerics.density_near_body` says; it stops the particles' volume drift, which otherwise raises the \
-         settled wall loads and feeds the water energy (docs/validation.md); 0 uses the divergence alone",
+         and measured next to the body as `numerics.density_near_body` says; it stops the particles' \
+         volume drift, which otherwise raises the settled wall loads and feeds the water energy \
+         (docs/validation.md); 0 uses the divergence alone",
     ),
     key(
         "numerics.density_near_body",
@@ -145,8 +146,8 @@ pub const SCENE_KEYS: &[SceneKey] = &[
         "",
         "where next to the free surface the density-invariant source is left out (the support is cut \
          there): `surface` (within a support of a free-surface particle) or `near_surface` (within a \
-         support of a particle with ∇·r below free_surface_threshold + 0.3: a row deeper, and the whole of \
-         a thin splash sheet; the Greenhow & Lin entry then runs through at dx 2.5 mm and Courant 0.1, where \
+         support of a particle with ∇·r below free_surface_threshold + 0.3: a row deeper below a ragged \
+         surface, and the whole of a thin splash sheet; the Greenhow & Lin entry then runs through at dx 2.5 mm and Courant 0.1, where \
          `surface` throws a particle from a sheet, at the cost of a slightly larger volume drift in the drops)",
     ),
     key(

@@ -52,13 +52,13 @@ impl BodyDisc<'_> {
 /// ρᵢ = ρ₀ Σⱼ Wᵢⱼ / Σ_lattice W (Σⱼ including j = i), scaled so that the initial lattice gives ρ₀
 /// exactly. The surface particles' pressure comes from `previous_gradient`, last step's ∇p.
 ///
-/// Within a kernel support of the free surface (`numerics.density_band`) the density is taken as ρ₀ (see
-/// [`surface_band_at_rest_density`]). Where the support holds a body particle (index ≥ `body_start`),
-/// with `numerics.density_near_body = "rest"` also: the body's rings are not on the
+/// Within a kernel support of the free surface (`numerics.density_band`) the density is taken as ρ₀
+/// (see [`surface_band_at_rest_density`]). Where the support holds a body particle (index ≥
+/// `body_start`), with `numerics.density_near_body = "rest"` also: the body's rings are not on the
 /// fluid's lattice, so the plain sum there is biased (a fixed cylinder in still water with γ = 0.02 and
 /// the density measured up to the body: the water rose by 0.88 J/m of potential energy within 0.3 s, dx
-/// = 10 mm, while the still tank stayed within 0.04 J/m). With `"disc_integral"` (the default) the body particles are
-/// left out of the sum and their share replaced by the kernel's integral over the body's disc,
+/// = 10 mm, while the still tank stayed within 0.04 J/m). With `"disc_integral"` (the default) the body
+/// particles are left out of the sum and their share replaced by the kernel's integral over the body's disc,
 /// ρᵢ = ρ₀ Σ_{fluid, walls} Wᵢⱼ / ((Σ_lattice W − ∫_disc W / dx²) m(δᵢ)), with m(δ) the quadrature factor
 /// of one-sided lattice sums at δ from the surface
 /// ([`crate::kernel::SmoothingKernel::half_lattice_factors`]: 1.017 / 1.009 / 1.0004 in the first three
