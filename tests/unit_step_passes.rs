@@ -327,7 +327,7 @@ fn safety_net_mirrors_a_particle_that_crossed_a_wall_line() {
 
 /// The rows (from the top) of the basin's water whose every particle reads ρ₀ exactly: the density
 /// band of `band`, the water stretched by 3 % in height so that every row below the band reads less
-/// (its second row then lies near the surface: ∇·r 1.77 against the near-surface bound 1.8; 1.83
+/// (its second row then lies near the surface: ∇·r 1.77 against the near-surface bound 1.8; 1.802
 /// unstretched, where the two bands are the same).
 fn rows_at_rest_density(band: DensityBand) -> (usize, Vec<f64>) {
     let numerics = Numerics {

@@ -28,14 +28,15 @@ pub enum DensityBand {
     /// or itself one. The default.
     #[default]
     Surface,
-    /// Every particle with a particle near the surface (∇·r below `free_surface_threshold` + 0.3) in its
-    /// support, or itself one. Below a flat lattice surface the same band (its second row reads ∇·r 1.83);
-    /// a row deeper where the surface is ragged, and the whole of a splash sheet two or three particles
-    /// thick whose particles lie just over the surface threshold. With `surface` the
-    /// source pulls such a sheet's particles together harder the smaller Δt, until one is thrown: the
-    /// Greenhow & Lin entry at dx 2.5 mm and Courant 0.1, and at dx 5 mm and Courant 0.025, runs through
-    /// with `near_surface` and collapses with `surface` (docs/notes/small_courant_numbers.md). It costs
-    /// the drops a little of their volume's hold: the settled wall load of the density-750 drop at dx 10 mm
-    /// +1.02 % against +0.80 % above hydrostatics.
+    /// Every particle with a particle near the surface (∇·r below `free_surface_threshold` + 0.3)
+    /// in its support, or itself one. Below a flat lattice surface the same band (its second row
+    /// reads ∇·r 1.802, just over the bound 1.8); a row deeper where the surface is ragged, and the
+    /// whole of a splash sheet two or three particles thick whose particles lie just over the
+    /// surface threshold. With `surface` the source pulls such a sheet's particles together harder
+    /// the smaller Δt, until one is thrown: the Greenhow & Lin entry at dx 2.5 mm and Courant 0.1,
+    /// and at dx 5 mm and Courant 0.025, runs through with `near_surface` and collapses with
+    /// `surface` (docs/notes/small_courant_numbers.md). It costs the drops a little of their
+    /// volume's hold: the settled wall load of the density-750 drop at dx 10 mm +1.02 % against
+    /// +0.80 % above hydrostatics.
     NearSurface,
 }
