@@ -3,6 +3,7 @@
 Coarse and short (the still tank to 0.05 s at dx 20 / 10 / 5 mm): what is checked is the report's
 content and the program's behaviour, not the solver's accuracy (docs/validation.md)."""
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -66,3 +67,102 @@ def test_a_spacing_that_does_not_divide_the_basin_is_refused_with_the_ones_that_
     done = subprocess.run([str(CLI), "converge", str(SCENE), "--dx", "0.02,0.01,0.005", "--set", "numerics.bogus=1",
                            "--out", str(tmp_path)], capture_output=True, text=True)
     assert done.returncode == 2 and "bogus" in done.stderr
+
+
+GL_SCENE = ROOT / "scenes" / "greenhow_lin_rho500.toml"
+GL_SHORT = ["run.t_end=0.03", "run.output_interval=0.001", "run.picture_times=[]", "numerics.threads=2"]
+
+
+def _columns(folder):
+    """timeseries.csv as float columns, read here without the program's own reader."""
+    lines = (folder / "timeseries.csv").read_text().splitlines()
+    names = lines[0].split(",")
+    rows = [[float(v) for v in line.split(",")] for line in lines[1:]]
+    return {n: [r[k] for r in rows] for k, n in enumerate(names)}
+
+
+def _at(t, y, at):
+    """Linear interpolation, the same arithmetic as any two-point formula y0 + (y1 − y0)(t − t0)/(t1 − t0)."""
+    k = next(i for i, v in enumerate(t) if v >= at)
+    k = min(max(k, 1), len(t) - 1)
+    return y[k - 1] + (y[k] - y[k - 1]) * (at - t[k - 1]) / (t[k] - t[k - 1])
+
+
+def _plain_scalars(folder, times):
+    """The scalars the converge report names, from a plain run's outputs by the definitions of the CLI's
+    help (peak after t = 0, mean over the last quarter, penetration at t after first contact)."""
+    c = _columns(folder)
+    t = c["t"]
+    out = {}
+    contact = t[0] if c["penetration"][0] >= 0 else None
+    for at in times:
+        out[f"penetration_at_{at:g}s"] = _at(t, c["penetration"], contact + at)
+    for column in ("force_y", "wall_left_force", "wall_right_force", "runup_left", "runup_right"):
+        out[f"{column}_peak"] = max(v for s, v in zip(t, c[column]) if s > 0)
+    out["force_y_final"] = c["force_y"][-1]
+    start = t[-1] - 0.25 * (t[-1] - t[0])
+    for column in ("wall_left_force", "wall_right_force"):
+        tail = [v for s, v in zip(t, c[column]) if s >= start]
+        total = 0.0
+        for v in tail:
+            total += v
+        out[f"{column}_settled"] = total / len(tail)
+    return out
+
+
+def _celik(h, phi):
+    """Celik et al. 2008 (J. Fluids Eng. 130, 078001), eqs. 3–8, written out again for the check: the
+    convergence class from R = ε21/ε32, and for a monotone series the order p (fixed point of eq. 3),
+    φ_ext (eq. 5) and the fine GCI (eqs. 6–8, safety factor 1.25)."""
+    (h1, f1), (h2, f2), (h3, f3) = sorted(zip(h, phi))
+    e21, e32 = f2 - f1, f3 - f2
+    if e32 == 0 or e21 / e32 < 0 or e21 / e32 >= 1:
+        return ("oscillatory" if e32 != 0 and e21 / e32 < 0 else "divergent"), None, None, None
+    r21, r32 = h2 / h1, h3 / h2
+    s = 1.0 if e32 / e21 > 0 else -1.0
+    p = abs(math.log(abs(e32 / e21)) / math.log(r21))
+    for _ in range(500):
+        p = abs((math.log(abs(e32 / e21)) + math.log((r21 ** p - s) / (r32 ** p - s))) / math.log(r21))
+    extrapolated = (r21 ** p * f1 - f2) / (r21 ** p - 1)
+    gci = 1.25 * abs((f1 - f2) / f1) / (r21 ** p - 1)
+    return "monotone", p, extrapolated, gci
+
+
+def test_the_study_values_are_plain_runs_values_and_its_verdicts_follow_from_them(tmp_path):
+    """The Greenhow & Lin entry to 0.03 s at dx 20 / 10 / 5 mm: the study's runs are byte-equal to plain
+    `plunge run`s, every value in convergence.json is the plain run's scalar, and each verdict, order,
+    limit and GCI is reproduced from those values by the lines above."""
+    spacings = [0.005, 0.01, 0.02]
+    times = [0.01, 0.02]
+    report = plunge.converge(GL_SCENE, spacings, sets=GL_SHORT, times=times, out=tmp_path / "study", plunge=CLI,
+                             quiet=True)
+    plain = {}
+    for dx in spacings:
+        folder = tmp_path / f"plain_{dx * 1e3:g}"
+        command = [str(CLI), "run", str(GL_SCENE), "--out", str(folder), "--no-plots", "--no-snapshots",
+                   "--no-animation"] + [a for s in GL_SHORT + [f"numerics.dx={dx}"] for a in ("--set", s)]
+        subprocess.run(command, check=True, capture_output=True)
+        study_run = tmp_path / "study" / f"dx_{dx * 1e3:g}mm"
+        assert (study_run / "timeseries.csv").read_bytes() == (folder / "timeseries.csv").read_bytes()
+        plain[dx] = _plain_scalars(folder, times)
+    quantities = {q["name"]: q for q in report["quantities"]}
+    expected = set(plain[0.005])
+    assert expected <= set(quantities), expected - set(quantities)
+    verdicts = set()
+    for name in expected:
+        q = quantities[name]
+        assert q["dx"] == spacings
+        values = [plain[dx][name] for dx in spacings]
+        assert q["values"] == values, name  # equal to the bit
+        convergence, order, extrapolated, gci = _celik(spacings, values)
+        verdicts.add(convergence)
+        assert q["convergence"] == convergence, (name, values)
+        assert q["difference_fine"] == values[0] - values[1]
+        if convergence == "monotone":
+            assert q["order"] == pytest.approx(order, rel=1e-9), name
+            assert q["extrapolated"] == pytest.approx(extrapolated, rel=1e-9, abs=1e-12), name
+            assert q["gci_fine"] == pytest.approx(gci, rel=1e-9), name
+        else:
+            assert (q["order"], q["extrapolated"], q["gci_fine"]) == (None, None, None), name
+    # The check means something only if the classes it compares occur.
+    assert "monotone" in verdicts and len(verdicts) >= 2, verdicts
