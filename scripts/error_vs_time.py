@@ -49,15 +49,49 @@ BEM = ROOT / "data" / "sun_faltinsen_2006_bem_rho500_penetration.csv"
 EXPERIMENT = ROOT / "data" / "greenhow_lin_1983_rho500_penetration.csv"
 
 GL_SCENE = "scenes/greenhow_lin_rho500.toml"
+# The entry's three series: the default at Courant 0.2 (dx 20 too, for `plunge converge` on 20 / 10 / 5 mm) and
+# 0.1, and Courant 0.1 with the near-surface density band, with which dx 2.5 mm runs through. The default at
+# Courant 0.1 and dx 2.5 mm throws a splash particle at about 0.108 s and is not run here
+# (docs/notes/small_courant_numbers.md; docs/robustness.md, "Known limit").
+NEAR_SURFACE = "_near_surface"
+GL_SERIES = [(0.2, (20, 10, 5, 2.5), ""), (0.1, (10, 5), ""), (0.1, (10, 5, 2.5), NEAR_SURFACE)]
 CASES = {
-    "greenhow_lin": [(f"greenhow_lin_dx{dx:g}_cfl{cfl:g}", GL_SCENE, dx, [f"numerics.cfl={cfl}", "run.picture_times=[]"])
-                     for cfl in (0.2, 0.1) for dx in (10, 5, 2.5)],
+    "greenhow_lin": [(f"greenhow_lin_dx{dx:g}_cfl{cfl:g}{band}", GL_SCENE, dx,
+                      [f"numerics.cfl={cfl}", "run.picture_times=[]"]
+                      + (['numerics.density_band="near_surface"'] if band else []))
+                     for cfl, spacings, band in GL_SERIES for dx in spacings],
     "still_tank": [(f"still_tank_dx{dx:g}", "scenes/still_tank.toml", dx, []) for dx in (20, 10, 5, 4, 2.5)],
     "buoyancy": [(f"buoyancy_dx{dx:g}", "scenes/buoyancy.toml", dx, ["run.t_end=0.5", "run.output_interval=0.01"])
                  for dx in (10, 5, 2.5)],
     "reference_drop": [(f"reference_drop_dx{dx:g}", "scenes/seed_rho500.toml", dx, ["run.t_end=1.5", "run.picture_times=[]"])
                        for dx in (20, 10, 5)],
 }
+
+# `plunge converge --runs` on this page's runs: (study, scene, runs fine to coarse, --times, the quantities the
+# page's table shows, the plots it copies). Every quantity is in the study's convergence.md.
+GL_SHOWN = ["penetration_at_0.03s", "penetration_at_0.06s", "penetration_at_0.09s", "penetration_at_0.12s",
+            "penetration_rms", "force_y_peak"]
+GL_PLOTS = ["quantity_penetration_at_0.12s.png", "series_penetration.png", "series_force_y.png"]
+STUDIES = [
+    ("greenhow_lin_20_10_5", GL_SCENE, [f"greenhow_lin_dx{dx:g}_cfl0.2" for dx in (5, 10, 20)], [0.03, 0.06, 0.09, 0.12],
+     GL_SHOWN, GL_PLOTS),
+    ("greenhow_lin_10_5_2.5", GL_SCENE, [f"greenhow_lin_dx{dx:g}_cfl0.2" for dx in (2.5, 5, 10)],
+     [0.03, 0.06, 0.09, 0.12], GL_SHOWN, GL_PLOTS),
+    ("greenhow_lin_near_surface_cfl0.1_10_5_2.5", GL_SCENE,
+     [f"greenhow_lin_dx{dx:g}_cfl0.1{NEAR_SURFACE}" for dx in (2.5, 5, 10)], [0.03, 0.06, 0.09, 0.12], GL_SHOWN,
+     GL_PLOTS),
+    ("reference_drop_20_10_5", "scenes/seed_rho500.toml", [f"reference_drop_dx{dx:g}" for dx in (5, 10, 20)], [0.1],
+     ["penetration_at_0.1s", "force_y_peak", "wall_right_force_peak", "runup_right_peak", "wall_left_force_peak",
+      "runup_left_peak", "wall_right_force_settled"],
+     ["quantity_wall_right_force_peak.png", "quantity_runup_right_peak.png", "series_wall_right_force.png"]),
+    ("still_tank_20_10_5", "scenes/still_tank.toml", [f"still_tank_dx{dx:g}" for dx in (5, 10, 20)], [],
+     ["wall_right_force_settled", "wall_right_force_peak", "runup_right_peak"],
+     ["quantity_wall_right_force_settled.png", "series_wall_right_force.png"]),
+    ("still_tank_5_4_2.5", "scenes/still_tank.toml", [f"still_tank_dx{dx:g}" for dx in (2.5, 4, 5)], [],
+     ["wall_right_force_settled", "wall_right_force_peak", "runup_right_peak"],
+     ["quantity_wall_right_force_settled.png", "series_wall_right_force.png"]),
+]
+PUBLISHED = ROOT / "docs" / "converge"
 
 
 def digest(path):
@@ -96,6 +130,8 @@ def elsewhere(name):
     same scene and settings), which this script adopts instead of running it again."""
     case, _, rest = name.rpartition("_dx")
     if case == "greenhow_lin":
+        if rest.endswith(NEAR_SURFACE):
+            return None
         dx, cfl = rest.split("_cfl")
         if cfl == "0.2" and dx == "2.5":
             return ROOT / "out" / "validation" / "greenhow_lin_dx2.5"
@@ -182,28 +218,26 @@ def chart(plt, name, series, ylabel, title):
 def greenhow_lin(records, plt, dsph_root):
     bem, exp = curve(BEM), curve(EXPERIMENT)
     rows, series = [], []
-    for cfl, style in ((0.2, "o-"), (0.1, "s--")):
+    for (cfl, spacings, band), style in zip(GL_SERIES, ("o-", "s--", "D:")):
         points = []
-        for dx in (10, 5, 2.5):
-            rec = records.get(f"greenhow_lin_dx{dx:g}_cfl{cfl:g}")
+        label = f"plunge, Courant {cfl:g}" + (", density_band = near_surface" if band else "")
+        for dx in spacings:
+            rec = records.get(f"greenhow_lin_dx{dx:g}_cfl{cfl:g}{band}")
             if not rec:
                 continue
             c = columns(rec["name"])
             e_bem, e_exp = rms_from(c["t"], c["penetration"], bem), rms_from(c["t"], c["penetration"], exp)
             s = rec["summary"]
-            rows.append([f"plunge, dx {dx:g} mm, Courant {cfl:g}", s["total_particles"], s["steps"], wall(rec),
-                         memory(rec), f"{1e3 * e_bem:.2f}", f"{1e3 * e_exp:.2f}"])
+            rows.append([label.replace("plunge,", f"plunge, dx {dx:g} mm,"), s["total_particles"], s["steps"],
+                         wall(rec), memory(rec), f"{1e3 * e_bem:.2f}", f"{1e3 * e_exp:.2f}"])
             points.append((rec["wall_s"], 1e3 * e_bem, f"{dx:g}"))
-        series.append((f"plunge, Courant {cfl:g}", points, style))
-    dsph = []
-    for dp in (10, 5, 2.5):
-        path = Path(dsph_root) / f"dp{dp:g}" / "result" / "summary.json"
-        if path.is_file():
-            s = json.loads(path.read_text())
-            dsph.append((s["wall_time_s"], 1e3 * s["rms_bem_m"], f"{dp:g}"))
-            rows.append([f"DualSPHysics {s.get('version', '')}, dp {dp:g} mm".replace("  ", " "), s.get("particles", "—"),
-                         s.get("steps", "—"), f"{s['wall_time_s']:.1f}", "—", f"{1e3 * s['rms_bem_m']:.2f}",
-                         f"{1e3 * s['rms_exp_m']:.2f}" if s.get("rms_exp_m") is not None else "—"])
+        series.append((label, points, style))
+    dsph, provenance = [], None
+    for dp, s, provenance in dualsphysics_runs(dsph_root):
+        dsph.append((s["wall_time_s"], 1e3 * s["rms_bem_m"], f"{dp:g}"))
+        rows.append([f"DualSPHysics {s.get('version', '')}, dp {dp:g} mm".replace("  ", " "), s.get("particles", "—"),
+                     s.get("steps", "—"), f"{s['wall_time_s']:.1f}", "—", f"{1e3 * s['rms_bem_m']:.2f}",
+                     f"{1e3 * s['rms_exp_m']:.2f}" if s.get("rms_exp_m") is not None else "—"])
     if dsph:
         series.append(("DualSPHysics (weakly compressible), Courant 0.2", dsph, "^-"))
     image = chart(plt, "greenhow_lin", series, "penetration RMS from the boundary elements [mm]",
@@ -212,13 +246,47 @@ def greenhow_lin(records, plt, dsph_root):
              "Penetration RMS up to 0.12 s from the boundary-element solution (the curve a converged 2D solution "
              "approaches) and, as a second column, from the experiment, which the converged solution does not "
              "approach (the boundary elements lie 7.6 mm from it): a smaller error against the experiment is no "
-             "better solution.", "",
+             "better solution. The default scheme at Courant 0.1 and dx 2.5 mm is not run here: it throws a particle "
+             "from a splash sheet at about 0.108 s and Δt falls to 1e-6 s (docs/robustness.md, \"Known limit\"; "
+             "docs/notes/small_courant_numbers.md); the Courant-0.1 series with `numerics.density_band = "
+             "\"near_surface\"`, which runs through, stands beside it.", "",
              "run | particles | steps | wall time [s] | peak memory [MB] | RMS from the boundary elements [mm] | RMS from the experiment [mm]",
              "--- | ---: | ---: | ---: | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in rows), "",
              f"![Greenhow & Lin: error against wall time]({image})", ""]
+    if provenance:
+        lines += [provenance, ""]
     if dsph:
         lines += equal_error_ratio(series)
     return lines
+
+
+def dualsphysics_runs(root):
+    """DualSPHysics' points: (dp in mm, its summary, a sentence on where they come from). From the run folders
+    under `root` (dp<mm>/result/summary.json, dsph_case.py post) when they are there, else from the figures
+    recorded in peers/dualsphysics/measured.json when its runs were made (DualSPHysics' case builder is a
+    prebuilt binary that not every machine has)."""
+    found = []
+    for dp in (10, 5, 2.5):
+        path = Path(root) / f"dp{dp:g}" / "result" / "summary.json"
+        if path.is_file():
+            found.append((dp, json.loads(path.read_text())))
+    if found:
+        return [(dp, s, f"DualSPHysics' runs: {Path(root).relative_to(ROOT) if Path(root).is_relative_to(ROOT) else root}, "
+                 "made beside this page's runs.") for dp, s in found]
+    recorded = ROOT / "peers" / "dualsphysics" / "measured.json"
+    if not recorded.is_file():
+        return []
+    m = json.loads(recorded.read_text())
+    alternated = m["plunge_alternated"]
+    beside = {float(dx): w for dx, w in alternated["wall_time_s"].items()}
+    pairs = ", ".join(f"dp {r['dp_mm']:g} mm {r['wall_time_s']:.1f} s against plunge's {beside[r['dp_mm']]:.1f} s "
+                      f"(×{r['wall_time_s'] / beside[r['dp_mm']]:.1f})" for r in m["runs"])
+    sentence = (f"DualSPHysics' rows are not of this page's runs: they were measured on {m['measured']} on this "
+                f"machine, alternated run by run with plunge's build of {alternated['commit']} (Courant "
+                f"{alternated['courant']:g}), and recorded in peers/dualsphysics/measured.json (its case builder, a "
+                "prebuilt binary, is not on every machine). Their wall times compare with this page's plunge times "
+                f"across days on a shared machine; the pairs timed alternately that day were {pairs}.")
+    return [(r["dp_mm"], dict(r, version=m["version"]), sentence) for r in m["runs"]]
 
 
 def equal_error_ratio(series):
@@ -297,14 +365,9 @@ def buoyancy(records, plt):
 
 
 def reference_drop(records, plt, plunge):
-    names = [n for n, *_ in CASES["reference_drop"] if n in records]
-    if len(names) < 3:
+    report = study(plunge, records, "reference_drop_20_10_5")
+    if report is None:
         return []
-    out = OUT / "reference_drop_converge"
-    subprocess.run([str(plunge), "converge", "scenes/seed_rho500.toml", "--runs",
-                    ",".join(str(OUT / n) for n in names), "--out", str(out)], cwd=ROOT, check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    report = json.loads((out / "convergence.json").read_text())
     quantities = {q["name"]: q for q in report["quantities"]}
     wall = {round(r["dx"] * 1e3, 6): records[f"reference_drop_dx{r['dx'] * 1e3:g}"]["wall_s"] for r in report["runs"]}
     rows, series = [], []
@@ -334,7 +397,78 @@ def reference_drop(records, plt, plunge):
         lines += [f"![Reference drop: error against wall time]({image})", ""]
     else:
         lines += ["Neither series converges monotonically over these spacings: no extrapolation, no error against "
-                  "wall time to draw; the finest pair's difference is in out/error_vs_time/reference_drop_converge/.", ""]
+                  "wall time to draw; the finest pair's difference is in docs/converge/reference_drop_20_10_5/.", ""]
+    return lines
+
+
+def study(plunge, records, name):
+    """`plunge converge --runs` on one of STUDIES (None if one of its runs is missing or failed); its
+    convergence.json, convergence.md and the plots the page shows are copied to docs/converge/<name>/."""
+    _, scene, runs, times, _, plots = next(x for x in STUDIES if x[0] == name)
+    if any(r not in records or records[r].get("exit") for r in runs):
+        return None
+    out = OUT / f"converge_{name}"
+    command = [str(plunge), "converge", scene, "--runs", ",".join(str((OUT / r).relative_to(ROOT)) for r in runs),
+               "--out", str(out.relative_to(ROOT))]
+    if times:
+        command += ["--times", ",".join(f"{t:g}" for t in times)]
+    subprocess.run(command, cwd=ROOT, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    target = PUBLISHED / name
+    target.mkdir(parents=True, exist_ok=True)
+    for old in target.iterdir():
+        old.unlink()
+    for file in ["convergence.json", "convergence.md"] + plots:
+        (target / file).write_bytes((out / file).read_bytes())
+    return json.loads((out / "convergence.json").read_text())
+
+
+def number(v):
+    return "—" if v is None else f"{v:.5g}"
+
+
+def converge_studies(records, plunge):
+    """The section on `plunge converge` run on this page's runs: per study, the shown quantities' values,
+    verdict, order, extrapolation and GCI, with links to the full report and its plots."""
+    lines = ["### `plunge converge` on these runs", "",
+             "`plunge converge SCENE --runs DIR1,DIR2,DIR3 [--times …]` on the runs above (nothing recomputed): per "
+             "quantity the values fine to coarse, the verdict from R = ε21/ε32 (monotone 0 < R < 1, oscillatory R < 0, "
+             "divergent R ≥ 1), and for a monotone series the apparent order, the extrapolated value and the fine-grid "
+             "convergence index (Celik et al. 2008). A series that is not monotone gets no order and no error bar, "
+             "only the finest pair's difference. Each study's full convergence.json, convergence.md and plots are in "
+             "docs/converge/<study>/; penetrations are at the given times after first contact.", "",
+             "How to read a verdict: the procedure assumes the three spacings are in the asymptotic range, where the "
+             "error falls as dxᵖ with p near the method's order (1–2 here). A monotone series with an apparent order "
+             "far below that (p < 0.5) is not in that range and its extrapolation is not to be trusted (its GCI then "
+             "comes out large); differences below 1e-5 of the value are of the size of the pressure solve's tolerance (`numerics.ppe_tolerance`), and a "
+             "verdict on them says nothing of the discretisation. The tables' cases of each are listed after them.", ""]
+    shallow, tiny = [], []
+    for name, scene, runs, times, shown, plots in STUDIES:
+        report = study(plunge, records, name)
+        if report is None:
+            lines += [f"**{name}**: not made (a run is missing or failed).", ""]
+            continue
+        quantities = {q["name"]: q for q in report["quantities"]}
+        spacings = " / ".join(f"{r['dx'] * 1e3:g}" for r in report["runs"])
+        lines += [f"**{name}** ({scene}, dx {spacings} mm, runs {', '.join(runs)}):", "",
+                  "quantity | unit | values, fine to coarse | convergence | order | extrapolated | GCI fine | finest − second",
+                  "--- | --- | --- | --- | ---: | ---: | ---: | ---:"]
+        for key in shown:
+            q = quantities.get(key)
+            if q is None:
+                continue
+            if q["order"] is not None and q["order"] < 0.5:
+                shallow.append(f"{name}: {key} (p = {q['order']:.2f}, GCI {100 * q['gci_fine']:.0f} %, finest "
+                               f"{q['values'][0]:.5g} {q['unit']})")
+            if q["values"][0] and abs(q["difference_fine"] / q["values"][0]) < 1e-5:
+                tiny.append(f"{name}: {key} ({q['difference_fine'] / q['values'][0]:.1e} of its value)")
+            lines.append(" | ".join([key, q["unit"], " / ".join(number(v) for v in q["values"]), str(q["convergence"]),
+                                     "—" if q["order"] is None else f"{q['order']:.2f}", number(q["extrapolated"]),
+                                     "—" if q["gci_fine"] is None else f"{100 * q['gci_fine']:.2f} %",
+                                     number(q["difference_fine"])]))
+        lines += ["", f"[convergence.md](converge/{name}/convergence.md), [convergence.json](converge/{name}/convergence.json); "
+                  + ", ".join(f"[{Path(f).stem}](converge/{name}/{f})" for f in plots), ""]
+    lines += ["Monotone with p < 0.5, not in the asymptotic range: " + ("; ".join(shallow) or "none") + ".", "",
+              "The finest pair within 1e-5 of the value: " + ("; ".join(tiny) or "none") + ".", ""]
     return lines
 
 
@@ -362,7 +496,9 @@ def driven(plt):
             "Forced 1 cm along x or y at 2 or 3 Hz for 10 periods, from rest (scenes/driven_cylinder.toml): the largest "
             "relative difference of Ca per period from linear potential flow from rest (scripts/potential_flow_transient.py), "
             "and the largest share of the force the fit −Ca ρπr² a + B v + c leaves unexplained, periods 2–10 "
-            "(docs/validation.md has the plot of the force; the runs are scripts/convergence.py's).", "",
+            "(docs/validation.md has the plot of the force; the runs are scripts/convergence.py's, and their wall times, "
+            f"marked ‡, the solver's own as its summary.json gives them, {json.loads(path.read_text()).get('threads', '?')} "
+            "thread(s)).", "",
             "case | dx [mm] | particles | steps | wall time [s] | Ca against potential flow | unexplained",
             "--- | ---: | ---: | ---: | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in table), "",
             f"![Driven cylinder: error against wall time]({image})", ""]
@@ -441,6 +577,7 @@ def main():
     lines += still_tank(records, plt)
     lines += buoyancy(records, plt)
     lines += reference_drop(records, plt, args.plunge)
+    lines += converge_studies(records, args.plunge)
     lines += driven(plt)
     replace_section(REPORT, TITLE, lines)
     print(f"wrote {REPORT}")
