@@ -412,6 +412,9 @@ def study(plunge, records, name):
                "--out", str(out.relative_to(ROOT))]
     if times:
         command += ["--times", ",".join(f"{t:g}" for t in times)]
+    # The runs' own settings, so that the report names them (the spacing is each run's own).
+    sets = next(sets for case in CASES.values() for n, _, _, sets in case if n == runs[0])
+    command += [a for s in sets for a in ("--set", s)]
     subprocess.run(command, cwd=ROOT, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     target = PUBLISHED / name
     target.mkdir(parents=True, exist_ok=True)
