@@ -206,7 +206,8 @@ def chart(plt, name, series, ylabel, title):
         ax.loglog(w, e, style, label=label, ms=6)
         for wi, ei, tag in zip(w, e, tags):
             ax.annotate(tag, (wi, ei), textcoords="offset points", xytext=(4, 4), fontsize=8)
-    ax.set(xlabel="wall time [s]", ylabel=ylabel, title=title)
+    ax.set(xlabel="wall time [s]", ylabel=ylabel)
+    ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     path = ROOT / "docs" / "images" / f"error_vs_time_{name}.png"
@@ -494,7 +495,7 @@ def driven(plt):
             table.append([f"{axis}, {f:g} Hz", f"{r['dx']:g}", r["particles"], r["steps"], f"{r['wall_time_s']:.1f} ‡",
                           f"{100 * r['transient_off']:.1f} %", f"{r['worst']:.3f}"])
     image = chart(plt, "driven_cylinder", series, "relative error",
-                  "Driven cylinder, 1 cm, periods 2–10: error against wall time (labels: dx in mm)")
+                  "Driven cylinder, periods 2–10: error against wall time (labels: dx in mm)")
     return ["### The driven cylinder", "",
             "Forced 1 cm along x or y at 2 or 3 Hz for 10 periods, from rest (scenes/driven_cylinder.toml): the largest "
             "relative difference of Ca per period from linear potential flow from rest (scripts/potential_flow_transient.py), "
