@@ -442,9 +442,10 @@ def converge_studies(records, plunge):
              "docs/converge/<study>/; penetrations are at the given times after first contact.", "",
              "How to read a verdict: the procedure assumes the three spacings are in the asymptotic range, where the "
              "error falls as dxᵖ with p near the method's order (1–2 here). A monotone series with an apparent order "
-             "far below that (p < 0.5) is not in that range and its extrapolation is not to be trusted (its GCI then "
+             "far from that (p < 0.5 or p > 4) is not in that range and its extrapolation is not to be trusted (its GCI then "
              "comes out large); differences below 1e-5 of the value are of the size of the pressure solve's tolerance (`numerics.ppe_tolerance`), and a "
-             "verdict on them says nothing of the discretisation. The tables' cases of each are listed after them.", ""]
+             "verdict on them says nothing of the discretisation. `plunge converge` says both in its caution column "
+             "(convergence.json `caution`); the tables' cases of each are listed after them.", ""]
     shallow, tiny = [], []
     for name, scene, runs, times, shown, plots in STUDIES:
         report = study(plunge, records, name)
@@ -460,10 +461,11 @@ def converge_studies(records, plunge):
             q = quantities.get(key)
             if q is None:
                 continue
-            if q["order"] is not None and q["order"] < 0.5:
+            # The tool's own caution (convergence.json), sorted into the page's two lists.
+            if q.get("caution") and q["order"] is not None and "order" in q["caution"]:
                 shallow.append(f"{name}: {key} (p = {q['order']:.2f}, GCI {100 * q['gci_fine']:.0f} %, finest "
                                f"{q['values'][0]:.5g} {q['unit']})")
-            if q["values"][0] and abs(q["difference_fine"] / q["values"][0]) < 1e-5:
+            elif q.get("caution"):
                 tiny.append(f"{name}: {key} ({q['difference_fine'] / q['values'][0]:.1e} of its value)")
             lines.append(" | ".join([key, q["unit"], " / ".join(number(v) for v in q["values"]), str(q["convergence"]),
                                      "—" if q["order"] is None else f"{q['order']:.2f}", number(q["extrapolated"]),
@@ -471,7 +473,7 @@ def converge_studies(records, plunge):
                                      number(q["difference_fine"])]))
         lines += ["", f"[convergence.md](converge/{name}/convergence.md), [convergence.json](converge/{name}/convergence.json); "
                   + ", ".join(f"[{Path(f).stem}](converge/{name}/{f})" for f in plots), ""]
-    lines += ["Monotone with p < 0.5, not in the asymptotic range: " + ("; ".join(shallow) or "none") + ".", "",
+    lines += ["Monotone with p outside 0.5–4, not in the asymptotic range: " + ("; ".join(shallow) or "none") + ".", "",
               "The finest pair within 1e-5 of the value: " + ("; ".join(tiny) or "none") + ".", ""]
     return lines
 

@@ -2,7 +2,7 @@
 //! (`quantity_<name>.png`) and the finest two runs' time series with the band between them
 //! (`series_<column>.png`).
 
-use crate::grid_convergence::{Convergence, ErrorEstimate};
+use crate::grid_convergence::{caution, Convergence, ErrorEstimate};
 use crate::plots::{band_plot, line_plot, Series};
 use crate::run_folder::{RunFolder, RunRecord};
 use serde::Serialize;
@@ -42,6 +42,8 @@ struct QuantityEntry<'a> {
     extrapolated: Option<f64>,
     gci_fine: Option<f64>,
     difference_fine: Option<f64>,
+    /// What the estimate cannot say ([`caution`]), or null.
+    caution: Option<&'static str>,
 }
 
 const FORMAT: u32 = 1;
@@ -132,7 +134,14 @@ fn entry(q: &Quantity) -> QuantityEntry<'_> {
         difference_fine: e
             .map(|e| e.difference_fine)
             .or_else(|| finest_difference(q)),
+        caution: caution_of(q),
     }
+}
+
+/// The estimate's caution, judged against the finest value.
+fn caution_of(q: &Quantity) -> Option<&'static str> {
+    let finest = q.values.iter().flatten().next()?;
+    caution(q.estimate.as_ref()?, *finest)
 }
 
 /// φ₁ − φ₂ of the two finest runs that have the value.
@@ -176,16 +185,19 @@ fn markdown(scene: &str, sets: &[String], runs: &[RunRecord], quantities: &[Quan
     md += "\nQuantity values from the finest spacing to the coarsest. The estimate uses the three finest \
            (Celik et al. 2008): a monotone series gives its apparent order p, the extrapolated value and the \
            fine-grid convergence index (GCI, a 95 % band relative to the finest value); an oscillatory or \
-           divergent one gives none of them, only the finest pair's difference.\n\n";
+           divergent one gives none of them, only the finest pair's difference. The caution column says \
+           when a verdict is not to be taken at face value: an apparent order outside 0.5–4 (the spacings \
+           are not in the asymptotic range of a method of order 1–2), or two finest values within 1e-5 \
+           of each other (the solver's tolerance).\n\n";
     let header: Vec<String> = runs
         .iter()
         .map(|r| format!("dx {} mm", mm(Some(r.dx))))
         .collect();
     md += &format!(
-        "quantity [unit] | {} | convergence | p | extrapolated | GCI fine | finest − second\n",
+        "quantity [unit] | {} | convergence | p | extrapolated | GCI fine | finest − second | caution\n",
         header.join(" | ")
     );
-    md += &format!("---{}\n", " | ---:".repeat(header.len() + 5));
+    md += &format!("---{} | ---\n", " | ---:".repeat(header.len() + 5));
     for q in quantities {
         let e = q.estimate.as_ref();
         let values: Vec<String> = q
@@ -199,7 +211,7 @@ fn markdown(scene: &str, sets: &[String], runs: &[RunRecord], quantities: &[Quan
             Convergence::Divergent => "**divergent**",
         });
         md += &format!(
-            "{} [{}] | {} | {} | {} | {} | {} | {}\n",
+            "{} [{}] | {} | {} | {} | {} | {} | {} | {}\n",
             q.name,
             q.unit,
             values.join(" | "),
@@ -212,6 +224,7 @@ fn markdown(scene: &str, sets: &[String], runs: &[RunRecord], quantities: &[Quan
             e.map(|e| e.difference_fine)
                 .or_else(|| finest_difference(q))
                 .map_or("—".into(), |d| format!("{d:+.3e}")),
+            caution_of(q).unwrap_or("—"),
         );
     }
     md

@@ -122,6 +122,40 @@ pub fn estimate(samples: &[(f64, f64)]) -> Option<ErrorEstimate> {
     })
 }
 
+/// Apparent orders outside this range are not those of a method of order 1–2 in its asymptotic range
+/// (Celik et al. 2008 warn that p can come out unreasonable when the spacings are not in it).
+const ORDER_RANGE: (f64, f64) = (0.5, 4.0);
+/// Below this relative difference of the two finest values (`numerics.ppe_tolerance`'s default) the
+/// series reflects the solver's tolerances and round-off, not the discretisation.
+const TOLERANCE_LEVEL: f64 = 1e-5;
+
+/// What a reader must not take from an estimate at face value, or `None`: a monotone series whose
+/// apparent order lies outside 0.5–4 (outside the asymptotic range: its extrapolation and GCI are not to
+/// be trusted), or a finest pair that differs by less than 1e-5 of the finest value (any verdict is then
+/// the solver's tolerance speaking).
+pub fn caution(e: &ErrorEstimate, finest: f64) -> Option<&'static str> {
+    if finest != 0.0
+        && (e.difference_fine / finest).abs() < TOLERANCE_LEVEL
+        && e.difference_fine != 0.0
+    {
+        return Some(
+            "the two finest differ by less than 1e-5 of the value: the solver's tolerance, not the \
+             discretisation",
+        );
+    }
+    match e.order {
+        Some(p) if p < ORDER_RANGE.0 => Some(
+            "apparent order below 0.5: not in the asymptotic range, the extrapolation and GCI are not \
+             to be trusted",
+        ),
+        Some(p) if p > ORDER_RANGE.1 => Some(
+            "apparent order above 4: not in the asymptotic range, the extrapolation and GCI are not \
+             to be trusted",
+        ),
+        _ => None,
+    }
+}
+
 /// The apparent order by fixed-point iteration of Celik's eq. 3 from q = 0; `None` if it does not settle.
 fn apparent_order(r21: f64, r32: f64, e21: f64, e32: f64) -> Option<f64> {
     let s = (e32 / e21).signum();
@@ -193,6 +227,30 @@ mod tests {
         assert_eq!(divergent.convergence, Convergence::Divergent);
         assert_eq!(divergent.extrapolated, None);
         assert!((divergent.difference_fine - 0.005).abs() < 1e-12);
+    }
+
+    /// A clean second-order series raises no caution; an order outside 0.5–4 or a finest pair within
+    /// the solver's tolerance does.
+    #[test]
+    fn cautions_name_what_the_estimate_cannot_say() {
+        let clean = [(1.0, 3.2), (2.0, 3.8), (4.0, 6.2)];
+        assert_eq!(caution(&estimate(&clean).unwrap(), 3.2), None);
+        // φ = 3 + 0.2 h^0.2 and φ = 3 + 0.2 h^5: monotone, with orders no SPH method of order 1–2 shows.
+        for p in [0.2f64, 5.0] {
+            let samples: Vec<(f64, f64)> = [1.0f64, 2.0, 4.0]
+                .iter()
+                .map(|&h| (h, 3.0 + 0.2 * h.powf(p)))
+                .collect();
+            let e = estimate(&samples).unwrap();
+            assert_eq!(e.convergence, Convergence::Monotone);
+            assert!(
+                caution(&e, samples[0].1).unwrap().contains("asymptotic"),
+                "{p}: {e:?}"
+            );
+        }
+        let flat = [(1.0, 441.450), (2.0, 441.452), (4.0, 441.46)];
+        let e = estimate(&flat).unwrap();
+        assert!(caution(&e, 441.450).unwrap().contains("tolerance"), "{e:?}");
     }
 
     /// Only the three finest spacings count; fewer than three distinct ones or a NaN give no estimate.

@@ -27,7 +27,9 @@ def converge(scene: str | os.PathLike | None = None, dx: Iterable[float] = (), *
     `runs` (dx, folder, wall time, steps, particles, t reached, error) and `quantities`, each with `name`,
     `unit`, `dx` and `values` (fine to coarse), `convergence` ("monotone", "oscillatory", "divergent" or
     None with fewer than three values), `order`, `extrapolated`, `gci_fine` (relative to the finest
-    value) and `difference_fine` (finest − second), None where not defined.
+    value), `difference_fine` (finest − second) and `caution` (why the estimate is not to be taken at face
+    value: an apparent order outside 0.5–4, or a finest pair within 1e-5 of each other), None where not
+    defined or nothing to say.
 
     `sets` are scene overrides ("run.t_end=0.5") for every run, `times` the times after first contact
     (s) at which the penetration is compared. Spacings that do not divide the basin are refused unless

@@ -158,6 +158,8 @@ def test_the_study_values_are_plain_runs_values_and_its_verdicts_follow_from_the
         verdicts.add(convergence)
         assert q["convergence"] == convergence, (name, values)
         assert q["difference_fine"] == values[0] - values[1]
+        tiny = values[0] != 0 and 0 < abs((values[0] - values[1]) / values[0]) < 1e-5
+        assert (q["caution"] is not None) == (tiny or (order is not None and not 0.5 <= order <= 4)), (name, q)
         if convergence == "monotone":
             assert q["order"] == pytest.approx(order, rel=1e-9), name
             assert q["extrapolated"] == pytest.approx(extrapolated, rel=1e-9, abs=1e-12), name
