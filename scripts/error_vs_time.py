@@ -233,8 +233,9 @@ def greenhow_lin(records, plt, dsph_root):
                          wall(rec), memory(rec), f"{1e3 * e_bem:.2f}", f"{1e3 * e_exp:.2f}"])
             points.append((rec["wall_s"], 1e3 * e_bem, f"{dx:g}"))
         series.append((label, points, style))
-    dsph, provenance = [], None
-    for dp, s, provenance in dualsphysics_runs(dsph_root):
+    dsph = []
+    runs, provenance = dualsphysics_runs(dsph_root)
+    for dp, s in runs:
         dsph.append((s["wall_time_s"], 1e3 * s["rms_bem_m"], f"{dp:g}"))
         rows.append([f"DualSPHysics {s.get('version', '')}, dp {dp:g} mm".replace("  ", " "), s.get("particles", "—"),
                      s.get("steps", "—"), f"{s['wall_time_s']:.1f}", "—", f"{1e3 * s['rms_bem_m']:.2f}",
@@ -262,7 +263,7 @@ def greenhow_lin(records, plt, dsph_root):
 
 
 def dualsphysics_runs(root):
-    """DualSPHysics' points: (dp in mm, its summary, a sentence on where they come from). From the run folders
+    """DualSPHysics' runs as (dp in mm, its summary) and a sentence on where they come from. From the run folders
     under `root` (dp<mm>/result/summary.json, dsph_case.py post) when they are there, else from the figures
     recorded in peers/dualsphysics/measured.json when its runs were made (DualSPHysics' case builder is a
     prebuilt binary that not every machine has)."""
@@ -272,11 +273,11 @@ def dualsphysics_runs(root):
         if path.is_file():
             found.append((dp, json.loads(path.read_text())))
     if found:
-        return [(dp, s, f"DualSPHysics' runs: {Path(root).relative_to(ROOT) if Path(root).is_relative_to(ROOT) else root}, "
-                 "made beside this page's runs.") for dp, s in found]
+        where = Path(root).relative_to(ROOT) if Path(root).is_relative_to(ROOT) else root
+        return found, f"DualSPHysics' runs: {where}, made beside this page's runs."
     recorded = ROOT / "peers" / "dualsphysics" / "measured.json"
     if not recorded.is_file():
-        return []
+        return [], None
     m = json.loads(recorded.read_text())
     alternated = m["plunge_alternated"]
     beside = {float(dx): w for dx, w in alternated["wall_time_s"].items()}
@@ -287,7 +288,7 @@ def dualsphysics_runs(root):
                 f"{alternated['courant']:g}), and recorded in peers/dualsphysics/measured.json (its case builder, a "
                 "prebuilt binary, is not on every machine). Their wall times compare with this page's plunge times "
                 f"across days on a shared machine; the pairs timed alternately that day were {pairs}.")
-    return [(r["dp_mm"], dict(r, version=m["version"]), sentence) for r in m["runs"]]
+    return [(r["dp_mm"], dict(r, version=m["version"])) for r in m["runs"]], sentence
 
 
 def equal_error_ratio(series):
@@ -365,8 +366,8 @@ def buoyancy(records, plt):
             f"![Buoyancy: error against wall time]({image})", ""]
 
 
-def reference_drop(records, plt, plunge):
-    report = study(plunge, records, "reference_drop_20_10_5")
+def reference_drop(records, plt, reports):
+    report = reports["reference_drop_20_10_5"]
     if report is None:
         return []
     quantities = {q["name"]: q for q in report["quantities"]}
@@ -430,7 +431,7 @@ def number(v):
     return "—" if v is None else f"{v:.5g}"
 
 
-def converge_studies(records, plunge):
+def converge_studies(reports):
     """The section on `plunge converge` run on this page's runs: per study, the shown quantities' values,
     verdict, order, extrapolation and GCI, with links to the full report and its plots."""
     lines = ["### `plunge converge` on these runs", "",
@@ -448,7 +449,7 @@ def converge_studies(records, plunge):
              "(convergence.json `caution`); the tables' cases of each are listed after them.", ""]
     shallow, tiny = [], []
     for name, scene, runs, times, shown, plots in STUDIES:
-        report = study(plunge, records, name)
+        report = reports[name]
         if report is None:
             lines += [f"**{name}**: not made (a run is missing or failed).", ""]
             continue
@@ -485,7 +486,8 @@ def driven(plt):
     path = ROOT / "out" / "convergence" / "results.json"
     if not path.is_file():
         return []
-    rows = json.loads(path.read_text()).get("driven", [])
+    results = json.loads(path.read_text())
+    rows = results.get("driven", [])
     if not rows:
         return []
     series, table = [], []
@@ -503,7 +505,7 @@ def driven(plt):
             "relative difference of Ca per period from linear potential flow from rest (scripts/potential_flow_transient.py), "
             "and the largest share of the force the fit −Ca ρπr² a + B v + c leaves unexplained, periods 2–10 "
             "(docs/validation.md has the plot of the force; the runs are scripts/convergence.py's, and their wall times, "
-            f"marked ‡, the solver's own as its summary.json gives them, {json.loads(path.read_text()).get('threads', '?')} "
+            f"marked ‡, the solver's own as its summary.json gives them, {results.get('threads', '?')} "
             "thread(s)).", "",
             "case | dx [mm] | particles | steps | wall time [s] | Ca against potential flow | unexplained",
             "--- | ---: | ---: | ---: | ---: | ---: | ---:", *(" | ".join(map(str, r)) for r in table), "",
@@ -582,8 +584,10 @@ def main():
     lines += greenhow_lin(records, plt, args.dualsphysics)
     lines += still_tank(records, plt)
     lines += buoyancy(records, plt)
-    lines += reference_drop(records, plt, args.plunge)
-    lines += converge_studies(records, args.plunge)
+    # Each `plunge converge` study once: the reference drop's section and the studies' section read the same.
+    reports = {name: study(args.plunge, records, name) for name, *_ in STUDIES}
+    lines += reference_drop(records, plt, reports)
+    lines += converge_studies(reports)
     lines += driven(plt)
     replace_section(REPORT, TITLE, lines)
     print(f"wrote {REPORT}")
